@@ -1,0 +1,93 @@
+"""Particle models (HD, HS, general) and the one place where parameter ranges live.
+
+Numeric validation only: this module never imports SymPy, so that the numeric API and the DSMC
+engine can use it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Dims", "DIMS", "get_dims", "RANGES", "check_param", "check_params", "check_order"]
+
+
+@dataclass(frozen=True)
+class Dims:
+    """Translational and rotational degrees of freedom of a particle model.
+
+    Parameters
+    ----------
+    name : str
+        ``"HD"`` (hard disks, d_t=2, d_r=1) or ``"HS"`` (hard spheres, d_t=d_r=3).
+    d_t, d_r : int
+        Translational and rotational degrees of freedom.
+    kappa_max : float
+        Largest reduced moment of inertia kappa = 4I/(m sigma^2): mass on the surface,
+        1 for disks and 2/3 for spheres (thesis Sec. IRHS).
+    """
+
+    name: str
+    d_t: int
+    d_r: int
+    kappa_max: float
+
+
+DIMS = {"HD": Dims("HD", 2, 1, 1.0), "HS": Dims("HS", 3, 3, 2.0 / 3.0)}
+
+#: name -> (low, high, low_inclusive, high_inclusive, description)
+RANGES = {
+    "alpha": (0.0, 1.0, True, True, "[0, 1]"),
+    "beta": (-1.0, 1.0, True, True, "[-1, 1]"),
+    "kappa": (0.0, math.inf, False, False, "(0, inf)"),
+    "theta": (0.0, math.inf, False, False, "(0, inf)"),
+    "X": (0.0, 1.0, True, True, "[0, 1]"),
+    "T": (0.0, math.inf, False, False, "(0, inf)"),
+    "eps": (0.0, 1.0, True, True, "[0, 1]"),
+    "gamma": (0.0, math.inf, True, False, "[0, inf)"),
+    "xi0": (0.0, math.inf, False, False, "(0, inf)"),
+}
+
+
+def get_dims(name: str) -> Dims:
+    """Return the :class:`Dims` for ``"HD"`` or ``"HS"``; ValueError naming the allowed set."""
+    try:
+        return DIMS[str(name)]
+    except KeyError:
+        raise ValueError(f"dims={name!r} is not allowed; allowed values: HD, HS") from None
+
+
+def check_param(name: str, value):
+    """Validate a scalar or array parameter against :data:`RANGES`.
+
+    Returns the value as float or float ndarray. Raises ValueError naming the parameter, the
+    offending value and the allowed range; NaN is always rejected.
+
+    >>> check_param("alpha", 0.5)
+    0.5
+    """
+    low, high, lo_inc, hi_inc, text = RANGES[name]
+    arr = np.asarray(value, dtype=float)
+    ok = np.isfinite(arr) | (np.isinf(arr) & (high == math.inf) & (arr > 0))
+    ok &= (arr >= low) if lo_inc else (arr > low)
+    ok &= (arr <= high) if hi_inc else (arr < high)
+    if not np.all(ok):
+        bad = arr[~ok].flat[0] if arr.ndim else float(arr)
+        raise ValueError(f"{name}={bad!r} is out of range; allowed range: {text}")
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def check_params(**params):
+    """Validate several parameters at once; returns a dict of validated values."""
+    return {k: check_param(k, v) for k, v in params.items() if v is not None}
+
+
+def check_order(name: str, value, even: bool = False) -> int:
+    """Validate a moment order (p, q or r): a non-negative integer, optionally even."""
+    if isinstance(value, bool) or int(value) != value or value < 0:
+        raise ValueError(f"{name}={value!r} is out of range; allowed: integers >= 0")
+    if even and int(value) % 2:
+        raise ValueError(f"{name}={value!r} is not allowed; allowed: even integers >= 0 "
+                         "(|c|^p and |w|^q must be polynomial)")
+    return int(value)

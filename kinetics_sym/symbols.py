@@ -1,0 +1,30 @@
+"""The one owner of every SymPy symbol used by the derivations.
+
+Importing this module imports SymPy; the numeric API never imports it.
+"""
+import sympy as sp
+
+__all__ = [
+    "d_t", "d_r", "alpha", "beta", "kappa", "theta", "X", "K_dt", "Omega_dt",
+    "alpha_bar", "beta_bar", "PARAMETERS",
+]
+
+d_t = sp.Symbol("d_t", positive=True, integer=True)
+d_r = sp.Symbol("d_r", positive=True, integer=True)
+alpha = sp.Symbol("alpha", real=True)
+beta = sp.Symbol("beta", real=True)
+kappa = sp.Symbol("kappa", positive=True)
+theta = sp.Symbol("theta", positive=True)
+#: X-tilde = I Omega_bar^2 / (d_r T_r), the mean-spin fraction of the rotational energy.
+X = sp.Symbol("X", nonnegative=True)
+
+#: Reduced coefficients of restitution, thesis Eq. (red_coef_rest).
+alpha_bar = (1 + alpha) / 2
+beta_bar = kappa / (1 + kappa) * (1 + beta) / 2
+
+#: K_{d_t} of the collision frequency nu = K n sigma^{d_t-1} v_th, thesis Eq. (nuwn).
+K_dt = sp.sqrt(2) * sp.pi ** ((d_t - 1) / 2) / sp.gamma(d_t / 2)
+#: Total solid angle of the unit sphere in d_t dimensions.
+Omega_dt = 2 * sp.pi ** (d_t / 2) / sp.gamma(d_t / 2)
+
+PARAMETERS = {"alpha": alpha, "beta": beta, "kappa": kappa, "theta": theta, "X": X}
