@@ -47,6 +47,20 @@ RANGES = {
     "eps": (0.0, 1.0, True, True, "[0, 1]"),
     "gamma": (0.0, math.inf, True, False, "[0, inf)"),
     "xi0": (0.0, math.inf, False, False, "(0, inf)"),
+    # DSMC scene parameters (kinetics_sym.dsmc.scene)
+    "T_wn": (0.0, math.inf, False, False, "(0, inf)"),
+    "T_b": (0.0, math.inf, False, False, "(0, inf)"),
+    "a2": (-0.5, math.inf, False, False, "(-2/(d_t+2), inf), i.e. (-0.5, inf) for HD"),
+    "N": (2.0, math.inf, True, False, "integers >= 2"),
+    "replicas": (1.0, math.inf, True, False, "integers >= 1"),
+    "collision_prob": (0.0, 0.5, False, True, "(0, 0.5]"),
+    "collisions_per_particle": (0.0, math.inf, False, False, "(0, inf)"),
+    "time": (0.0, math.inf, False, False, "(0, inf)"),
+    "every": (0.0, math.inf, False, False, "(0, inf)"),
+    "steady_from": (0.0, math.inf, True, False, "[0, inf)"),
+    "at_t": (0.0, math.inf, False, False, "(0, inf)"),
+    "prepare_time": (0.0, math.inf, False, False, "(0, inf)"),
+    "checkpoint_every": (0.0, math.inf, False, False, "(0, inf) wall seconds"),
 }
 
 

@@ -1,0 +1,315 @@
+"""DSMC engine for one replica: initial state, phases of driving, records, rescaling, checkpoints.
+
+Time bookkeeping (thesis Sec. DSMC and Eq. ``s_variable``):
+
+* ``s`` = accepted collisions / N, counted exactly. In local equilibrium it equals the thesis
+  s(t) = (1/2) int nu dt; each particle has undergone 2 s collisions on average.
+* ``t`` = nu_ref t in units of the collision frequency at the reference temperature (scene T_ref:
+  T_wn, T_b or the initial T). A step of M candidates with bound B lasts
+  Delta t = 4 M / (N Omega_dt n sigma^(d_t-1) B), since the majorant rate of each of the
+  N(N-1)/2 pairs is (Omega_dt/2) n sigma^(d_t-1) B / (N - 1) in the homogeneous Boltzmann limit.
+
+In undriven phases velocities are rescaled to T = 1 every 0.5 in s (and at every record); the
+accumulated factor ``log_scale`` (sim velocity = e^log_scale x true velocity) is recorded, so
+T(s) and T(t) are exact.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+from scipy import special
+
+from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_step, refresh_bound
+from kinetics_sym.dsmc.driving import apply_driving, driving_in_sim_units
+from kinetics_sym.dsmc.io import load_state
+from kinetics_sym.dsmc.observables import compute_observables, histogram_counts
+from kinetics_sym.dsmc.scene import Driving, Scene
+
+__all__ = ["Branch", "initial_velocities", "collision_frequency_constant", "solid_angle",
+           "scene_json"]
+
+RESCALE_EVERY_S = 0.5
+
+
+def solid_angle(d: int) -> float:
+    """Omega_d = 2 pi^(d/2)/Gamma(d/2) (thesis Eq. ``solid_angle_dt``)."""
+    return float(2.0 * math.pi ** (d / 2) / special.gamma(d / 2))
+
+
+def collision_frequency_constant(d: int) -> float:
+    """K_d = sqrt(2) pi^((d-1)/2)/Gamma(d/2) (thesis Eq. ``nuwn``)."""
+    return float(math.sqrt(2.0) * math.pi ** ((d - 1) / 2) / special.gamma(d / 2))
+
+
+def initial_velocities(scene: Scene, rng: np.random.Generator):
+    """Draw the initial state in simulation units (T_ref = 1), with zero total momentum.
+
+    ``maxwellian``: two-temperature Maxwellian with total T and theta = T_r/T_t.
+    ``gamma``: c^2 ~ Gamma(k, d_t/(2k)) with k = d_t/(2 + a2 (d_t+2)), so that <c^2> = d_t/2 and
+    a20 = a2 exactly; isotropic directions; Maxwellian rotations.
+    ``file``: a previous run's final state, rescaled to the requested T and theta.
+    """
+    d_t, d_r, n = scene.d_t, scene.d_r, scene.N
+    ini = scene.initial
+    T = ini["T"] / scene.T_ref
+    theta = ini["theta"]
+    inertia = 0.25 * scene.kappa
+    rough = not scene.smooth
+    Tt = (d_t + d_r) * T / (d_t + d_r * theta) if rough else T
+    Tr = theta * Tt
+    if ini["type"] == "file":
+        v, w, _ = load_state(ini["path"])
+        if v.shape[0] != d_t or v.shape[1] != n or (rough and (w is None or w.shape[0] != d_r)):
+            raise ValueError(f"initial.path={ini['path']!r} holds a state of shape {v.shape}; "
+                             f"allowed: d_t={d_t}, N={n}" + (f", d_r={d_r}" if rough else ""))
+        v = v / scene.T_ref ** 0.5
+        w = w / scene.T_ref ** 0.5 if rough else None
+    elif ini["type"] == "gamma":
+        k = d_t / (2.0 + ini["a2"] * (d_t + 2))
+        c2 = rng.gamma(k, d_t / (2.0 * k), n)
+        e = rng.standard_normal((d_t, n))
+        e /= np.sqrt(np.einsum("ij,ij->j", e, e))
+        v = e * np.sqrt(c2 * 2.0 * Tt)
+        w = rng.standard_normal((d_r, n)) * math.sqrt(Tr / inertia) if rough else None
+    else:
+        v = rng.standard_normal((d_t, n)) * math.sqrt(Tt)
+        w = rng.standard_normal((d_r, n)) * math.sqrt(Tr / inertia) if rough else None
+    v -= v.mean(axis=1, keepdims=True)
+    if ini["type"] == "file":  # impose T and theta exactly
+        tt = float(np.mean(np.einsum("ij,ij->j", v, v))) / d_t
+        v *= math.sqrt(Tt / tt)
+        if rough:
+            tr = inertia * float(np.mean(np.einsum("ij,ij->j", w, w))) / d_r
+            w *= math.sqrt(Tr / tr)
+    return v, w
+
+
+class Branch:
+    """One replica (or one branch A/B of a Mpemba pair) advancing through its phases.
+
+    Parameters
+    ----------
+    scene : Scene
+    rng : numpy.random.Generator
+        PCG64 generator of this replica/branch (from ``SeedSequence.spawn``).
+    phases : list of (Driving, dict)
+        Each phase: its driving (scene units) and ``{"until_t": ..}`` or ``{"until_s": ..}``;
+        a phase with ``"record": False`` is a preparation (no records) after which s and t restart
+        from 0.
+    """
+
+    def __init__(self, scene: Scene, rng: np.random.Generator, phases, label: str = ""):
+        self.scene, self.rng, self.phases, self.label = scene, rng, phases, label
+        self.model = CollisionModel(scene.d_t, scene.d_r, scene.alpha, scene.beta, scene.kappa)
+        v, w = initial_velocities(scene, rng)
+        self.state = ParticleState(v, w)
+        n = scene.N
+        self.n_acc = 0        # accepted collisions since the last restart of s
+        self.n_acc_total = 0  # all accepted collisions (rate statistics)
+        self.n_cand = 0
+        self.violations = 0
+        self.t = 0.0
+        self.log_scale = 0.0
+        self.s_rescaled = 0.0
+        self.acc_ratio = 0.1
+        self.phase = 0
+        self.n_records = 0
+        self.records: list[dict] = []
+        self.rescalings: list[tuple[float, float, float]] = []
+        self.hist: dict = {}
+        self.hist_final: dict = {}
+        self.wall = 0.0
+        self.finished = False
+        self.quench_state: dict = {}
+        d = scene.d_t
+        self._dt_unit = float(4.0 * collision_frequency_constant(d) * math.sqrt(2.0)
+                              / (n * solid_angle(d)))
+
+    # ----------------------------------------------------------------------------- time
+    @property
+    def s(self) -> float:
+        return self.n_acc / self.scene.N
+
+    def _sim_driving(self) -> Driving:
+        return driving_in_sim_units(self.phases[self.phase][0], self.scene.T_ref)
+
+    def _recording(self) -> bool:
+        return self.phases[self.phase][1].get("record", True)
+
+    def _next_record(self):
+        sc = self.scene
+        k = self.n_records
+        if sc.every is not None:
+            return ("s", k * sc.every)
+        return ("t", k * sc.every_t)
+
+    # ----------------------------------------------------------------------------- records
+    def record(self) -> dict:
+        """Compute the requested observables now and append a record."""
+        sc, st = self.scene, self.state
+        scale = math.exp(self.log_scale)
+        row = {"s": self.s, "t": self.t}
+        if self.label:
+            row = {"branch": self.label, **row}
+        row.update(compute_observables(sc.record, st.v, st.w, sc.d_t, sc.d_r, sc.kappa,
+                                       scale=scale, T_unit=sc.T_ref,
+                                       kl_reference=getattr(sc, "kl_reference_counts", None)))
+        hc = histogram_counts(sc.record, st.v, st.w, sc.kappa)
+        if hc:
+            self.hist_final = hc
+            if self._in_steady(row):
+                for k, c in hc.items():
+                    self.hist[k] = self.hist.get(k, 0) + c
+        self.records.append(row)
+        self.n_records += 1
+        return row
+
+    def _in_steady(self, row) -> bool:
+        sc = self.scene
+        if sc.steady_from_t is not None:
+            return row["t"] >= sc.steady_from_t
+        return row["s"] >= sc.steady_from
+
+    # ----------------------------------------------------------------------------- stepping
+    def _rescale(self) -> None:
+        st, sc = self.state, self.scene
+        e = float(np.einsum("ij,ij->", st.v, st.v)) / st.N
+        dof = sc.d_t
+        if st.w is not None:
+            e += 0.25 * sc.kappa * float(np.einsum("ij,ij->", st.w, st.w)) / st.N
+            dof += sc.d_r
+        f = math.sqrt(dof / e)  # total T -> 1
+        st.v *= f
+        if st.w is not None:
+            st.w *= f
+        self.log_scale += math.log(f)
+        refresh_bound(st)
+        self.s_rescaled = self.s
+        self.rescalings.append((self.s, self.t, f))
+
+    def _step(self, t_target: float | None) -> None:
+        sc, st = self.scene, self.state
+        drv = self._sim_driving()
+        driven = drv.type != "none"
+        scale = math.exp(self.log_scale)
+        bound = st.bound
+        dt_c = self._dt_unit * scale / bound
+        m = max(1, int(math.ceil(0.5 * sc.collision_prob * sc.N / self.acc_ratio)))
+        if t_target is not None:
+            m = max(1, min(m, int(math.ceil((t_target - self.t) / dt_c))))
+        acc, viol = collide_step(self.model, st, self.rng, m, flush=driven)
+        self.n_acc += acc
+        self.n_acc_total += acc
+        self.n_cand += m
+        self.violations += viol
+        self.acc_ratio = 0.9 * self.acc_ratio + 0.1 * max(acc / m, 1e-3)
+        self.t += m * dt_c
+        if driven:
+            apply_driving(drv, st.v, st.w, m * dt_c, self.rng, sc.d_t, sc.d_r, sc.kappa,
+                          scale=scale)
+            refresh_bound(st)
+        elif self.s - self.s_rescaled >= RESCALE_EVERY_S:
+            self._flush()
+            self._rescale()
+
+    def _flush(self) -> None:
+        if self.state.pending is not None:
+            acc, viol = collide_step(self.model, self.state, self.rng, 0, flush=True)
+            self.n_acc += acc
+            self.n_acc_total += acc
+            self.violations += viol
+
+    def run(self, on_record=None, should_checkpoint=None) -> None:
+        """Advance to the end of the last phase, calling ``on_record(row)`` after each record.
+
+        ``should_checkpoint(branch)`` is called after each record (a consistent point).
+        """
+        t0 = time.perf_counter()
+        sc = self.scene
+        while not self.finished:
+            drv, end = self.phases[self.phase]
+            recording = end.get("record", True)
+            if recording and self.n_records == 0:
+                self._emit(on_record)
+            kind, target = self._next_record() if recording else (None, None)
+            # advance to the next record or the end of the phase, whichever comes first
+            if "until_t" in end:
+                end_kind, end_val = "t", end["until_t"]
+            else:
+                end_kind, end_val = "s", end["until_s"]
+            while True:
+                cur_end = self.t if end_kind == "t" else self.s
+                if cur_end >= end_val - 1e-12:
+                    break
+                if kind is not None:
+                    cur = self.t if kind == "t" else self.s
+                    if cur >= target - 1e-12:
+                        break
+                tt = None
+                if end_kind == "t":
+                    tt = end_val
+                if kind == "t":
+                    tt = target if tt is None else min(tt, target)
+                self._step(tt)
+            self._flush()
+            cur_end = self.t if end_kind == "t" else self.s
+            if kind is not None and (self.t if kind == "t" else self.s) >= target - 1e-12:
+                self.wall += time.perf_counter() - t0
+                t0 = time.perf_counter()
+                self._emit(on_record)
+                if should_checkpoint is not None:
+                    should_checkpoint(self)
+                continue
+            if cur_end >= end_val - 1e-12:
+                if not recording:  # end of preparation: quench, restart s and t
+                    self.quench_state = compute_observables(
+                        ["T", "theta"] if not sc.smooth else ["T"], self.state.v, self.state.w,
+                        sc.d_t, sc.d_r, sc.kappa, math.exp(self.log_scale), sc.T_ref)
+                    self.n_acc, self.t, self.s_rescaled = 0, 0.0, 0.0
+                self.phase += 1
+                if self.phase >= len(self.phases):
+                    self.finished = True
+        self.wall += time.perf_counter() - t0
+
+    def _emit(self, on_record) -> None:
+        if self._sim_driving().type == "none":
+            self._rescale()
+        row = self.record()
+        if on_record is not None:
+            on_record(row)
+
+    # ----------------------------------------------------------------------------- persistence
+    def to_checkpoint(self) -> tuple[dict, dict]:
+        """Arrays and JSON meta describing this branch exactly (for bit-for-bit resume)."""
+        meta = {k: getattr(self, k) for k in (
+            "n_acc", "n_acc_total", "n_cand", "violations", "t", "log_scale", "s_rescaled",
+            "acc_ratio", "phase", "n_records", "records", "rescalings", "wall", "finished",
+            "quench_state", "label")}
+        meta["v_max"] = self.state.v_max
+        meta["rng"] = self.rng.bit_generator.state
+        meta["hist"] = {k: np.asarray(c).tolist() for k, c in self.hist.items()}
+        meta["hist_final"] = {k: np.asarray(c).tolist() for k, c in self.hist_final.items()}
+        return {"v": self.state.v, "w": self.state.w}, meta
+
+    def restore(self, arrays: dict, meta: dict) -> None:
+        """Inverse of :meth:`to_checkpoint`."""
+        self.state = ParticleState(arrays["v"], arrays.get("w"))
+        for k in ("n_acc", "n_acc_total", "n_cand", "violations", "t", "log_scale",
+                  "s_rescaled", "acc_ratio", "phase", "n_records", "records", "wall",
+                  "finished", "quench_state", "label"):
+            setattr(self, k, meta[k])
+        self.rescalings = [tuple(x) for x in meta["rescalings"]]
+        self.state.v_max = meta["v_max"]
+        self.rng.bit_generator.state = meta["rng"]
+        self.hist = {k: np.asarray(c) for k, c in meta["hist"].items()}
+        self.hist_final = {k: np.asarray(c) for k, c in meta["hist_final"].items()}
+
+
+def scene_json(scene: Scene) -> str:
+    """Scene as a JSON string (for checkpoints' consistency checks)."""
+    return json.dumps(asdict(scene), sort_keys=True, default=str)

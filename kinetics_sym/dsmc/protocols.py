@@ -1,0 +1,326 @@
+"""Protocols (single run, Kovacs jump, Mpemba pair), replicas in parallel, and run output.
+
+Output of :func:`run_scene` in ``out``:
+
+* ``timeseries.csv``: one row per record, columns ``s, t`` and the requested observables. With
+  several replicas the columns are ensemble means with a ``<name>_sem`` column each, and the
+  per-replica series are in ``replicas/rNNN.csv``. Mpemba pairs add a ``branch`` column (A/B).
+* ``summary.json``: scene, ``final``, ``steady`` {obs: {mean, sem}}, ``wall_time_s``,
+  ``collisions_per_second`` (accepted, over the whole run and all replicas), ``bound_violations``,
+  and more (see docs/dsmc.md).
+* ``checkpoints/rNNN.npz`` (atomic, every ``run.checkpoint_every`` wall seconds at a record),
+  ``final_state.npz`` (replica 0), ``rescalings.csv`` and ``histograms.csv`` when requested.
+"""
+from __future__ import annotations
+
+import math
+import multiprocessing as mp
+import os
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+
+from kinetics_sym.dsmc.engine import Branch
+from kinetics_sym.dsmc.io import (CsvAppender, Progress, load_checkpoint, load_state,
+                                  save_checkpoint, save_state, truncate_csv, write_json_atomic)
+from kinetics_sym.dsmc.observables import HIST_EDGES, reference_counts
+from kinetics_sym.dsmc.scene import Driving, Scene
+
+__all__ = ["run_scene", "phases_for", "replica_seeds", "steady_average"]
+
+OUTPUTS = ("timeseries.csv", "summary.json", "replicas", "checkpoints", "final_state.npz",
+           "rescalings.csv", "histograms.csv")
+
+
+def replica_seeds(scene: Scene) -> list[np.random.SeedSequence]:
+    """One independent SeedSequence per replica (``SeedSequence(seed).spawn(replicas)``)."""
+    return np.random.SeedSequence(scene.seed).spawn(scene.replicas)
+
+
+def phases_for(scene: Scene, branch: str | None = None) -> list:
+    """Phases of a protocol: single run, Kovacs jump, or one Mpemba branch (prep + quench)."""
+    end = ({"until_s": scene.collisions_per_particle} if scene.collisions_per_particle
+           is not None else {"until_t": scene.time})
+    prot = scene.protocol
+    if prot["type"] == "kovacs":
+        after = Driving(**prot["driving"])
+        if "until_t" in end and end["until_t"] <= prot["at_t"]:
+            raise ValueError(f"protocol.at_t={prot['at_t']!r} is out of range; allowed range: "
+                             f"(0, run.time={end['until_t']!r})")
+        return [(scene.driving, {"until_t": prot["at_t"]}), (after, end)]
+    if prot["type"] == "mpemba":
+        return [(Driving(**prot[branch]), {"until_t": prot["prepare_time"], "record": False}),
+                (scene.driving, end)]
+    return [(scene.driving, end)]
+
+
+def _columns(scene: Scene) -> list[str]:
+    cols = ["s", "t"] + [n for n in scene.record if not n.startswith("hist_")]
+    return (["branch"] + cols) if scene.protocol["type"] == "mpemba" else cols
+
+
+def _branch_labels(scene: Scene) -> list[str]:
+    return ["A", "B"] if scene.protocol["type"] == "mpemba" else [""]
+
+
+def _run_replica(scene: Scene, r: int, out: str, resume: bool, progress: bool = False) -> dict:
+    """Run replica r of the scene (all its branches); returns its records and counters."""
+    out = Path(out)
+    single = scene.replicas == 1
+    csv_path = out / "timeseries.csv" if single else out / "replicas" / f"r{r:03d}.csv"
+    ckpt = out / "checkpoints" / f"r{r:03d}.npz"
+    labels = _branch_labels(scene)
+    seqs = replica_seeds(scene)[r].spawn(len(labels))
+    done: list[dict] = []
+    bi, current = 0, None
+    if resume and ckpt.exists():
+        arrays, meta = load_checkpoint(ckpt)
+        done, bi = meta["done"], meta["branch_index"]
+        if bi < len(labels):
+            current = Branch.__new__(Branch)
+            _init_branch(current, scene, seqs[bi], labels[bi])
+            current.restore(arrays, meta["current"])
+        n_rows = sum(len(d["records"]) for d in done) + (len(current.records) if current else 0)
+        truncate_csv(csv_path, n_rows)
+    else:
+        csv_path.unlink(missing_ok=True)
+    writer = CsvAppender(csv_path, _columns(scene))
+    bar = Progress(enabled=progress)
+    total = _expected_records(scene) * len(labels)
+    last_ckpt = [time.perf_counter()]
+
+    def save(branch: Branch | None) -> None:
+        arrays, meta = branch.to_checkpoint() if branch is not None else ({}, None)
+        save_checkpoint(ckpt, arrays, {"done": done, "branch_index": bi, "current": meta})
+        last_ckpt[0] = time.perf_counter()
+
+    def maybe_save(branch: Branch) -> None:
+        if time.perf_counter() - last_ckpt[0] >= scene.checkpoint_every:
+            save(branch)
+
+    def on_record(row: dict) -> None:
+        writer.append(row)
+        nrec = sum(len(d["records"]) for d in done) + len(current.records)
+        bar.update(nrec / max(total, 1))
+
+    try:
+        while bi < len(labels):
+            if current is None:
+                current = Branch(scene, np.random.Generator(np.random.PCG64(seqs[bi])),
+                                 phases_for(scene, labels[bi] or None), labels[bi])
+            current.run(on_record=on_record, should_checkpoint=maybe_save)
+            _, meta = current.to_checkpoint()
+            meta.pop("rng")
+            done.append(meta)
+            bi += 1
+            if r == 0 and bi == len(labels):
+                st, sc = current.state, scene
+                f = math.exp(-current.log_scale) * math.sqrt(sc.T_ref)
+                save_state(out / "final_state.npz", st.v * f,
+                           None if st.w is None else st.w * f, {"scene": sc.to_dict()})
+            current = None
+            save(None)
+    finally:
+        writer.close()
+        bar.close()
+    return {"replica": r, "branches": done}
+
+
+def _init_branch(br: Branch, scene: Scene, seq, label: str) -> None:
+    """Build a Branch skeleton without drawing the initial state (it is restored)."""
+    from kinetics_sym.dsmc.collisions import CollisionModel
+    from kinetics_sym.dsmc.engine import collision_frequency_constant, solid_angle
+
+    br.scene, br.label = scene, label
+    br.rng = np.random.Generator(np.random.PCG64(seq))
+    br.phases = phases_for(scene, label or None)
+    br.model = CollisionModel(scene.d_t, scene.d_r, scene.alpha, scene.beta, scene.kappa)
+    d = scene.d_t
+    br._dt_unit = float(4.0 * collision_frequency_constant(d) * math.sqrt(2.0)
+                        / (scene.N * solid_angle(d)))
+
+
+def _expected_records(scene: Scene) -> int:
+    if scene.every is not None:
+        return int(math.floor(scene.collisions_per_particle / scene.every + 1e-9)) + 1
+    end = scene.time if scene.time is not None else float("nan")
+    return int(math.floor(end / scene.every_t + 1e-9)) + 1 if math.isfinite(end) else 1
+
+
+def _worker(args):
+    return _run_replica(*args)
+
+
+def steady_average(values_per_replica: list[np.ndarray]) -> dict:
+    """Mean and standard error of an observable over the averaging window.
+
+    Several replicas: SEM of the replica time-averages. One replica: batch means over up to 10
+    contiguous blocks of the window (accounts for the autocorrelation of successive records).
+    """
+    means = [float(np.mean(v)) for v in values_per_replica if len(v)]
+    if not means:
+        return {"mean": float("nan"), "sem": float("nan"), "n_records": 0}
+    n = sum(len(v) for v in values_per_replica)
+    if len(means) > 1:
+        return {"mean": float(np.mean(means)),
+                "sem": float(np.std(means, ddof=1) / math.sqrt(len(means))), "n_records": n}
+    v = np.asarray(values_per_replica[0], dtype=float)
+    nb = min(10, len(v) // 2)
+    if nb < 2:
+        return {"mean": float(v.mean()), "sem": float("nan"), "n_records": n}
+    blocks = [b.mean() for b in np.array_split(v, nb)]
+    return {"mean": float(v.mean()), "sem": float(np.std(blocks, ddof=1) / math.sqrt(nb)),
+            "n_records": n}
+
+
+def run_scene(scene: Scene, out: str | Path, resume: bool = False,
+              progress: bool | None = None) -> dict:
+    """Run a scene (all replicas, in parallel across cores) and write the outputs to ``out``.
+
+    Returns the summary dict (also written to ``out/summary.json``).
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        for name in OUTPUTS:
+            p = out / name
+            if p.is_dir():
+                shutil.rmtree(p)
+            elif p.exists():
+                p.unlink()
+    (out / "checkpoints").mkdir(exist_ok=True)
+    if scene.replicas > 1:
+        (out / "replicas").mkdir(exist_ok=True)
+    if "kl" in scene.record and getattr(scene, "kl_reference", None):
+        v, w, _ = load_state(scene.kl_reference)
+        scene.kl_reference_counts = reference_counts(v, w, scene.d_t, scene.d_r, scene.kappa)
+    if progress is None:
+        progress = True
+    t0 = time.perf_counter()
+    if scene.replicas == 1:
+        results = [_run_replica(scene, 0, str(out), resume, progress)]
+    else:
+        workers = scene.workers or min(scene.replicas, os.cpu_count() or 1)
+        with mp.get_context("fork").Pool(workers) as pool:
+            job = pool.map_async(_worker, [(scene, r, str(out), resume, False)
+                                           for r in range(scene.replicas)])
+            bar = Progress(enabled=progress)
+            total = _expected_records(scene) * len(_branch_labels(scene)) * scene.replicas
+            while not job.ready():
+                job.wait(1.0)
+                rows = sum(max(0, _count_lines(out / "replicas" / f"r{r:03d}.csv") - 1)
+                           for r in range(scene.replicas))
+                bar.update(rows / max(total, 1))
+            bar.close()
+            results = job.get()
+        _write_ensemble_csv(scene, out, results)
+    wall = time.perf_counter() - t0
+    summary = _summarise(scene, out, results, wall)
+    write_json_atomic(out / "summary.json", summary)
+    return summary
+
+
+def _count_lines(path: Path) -> int:
+    try:
+        with open(path, "rb") as fh:
+            return sum(1 for _ in fh)
+    except FileNotFoundError:
+        return 0
+
+
+def _records(results, label):
+    return [[rec for b in res["branches"] if b["label"] == label for rec in b["records"]]
+            for res in results]
+
+
+def _write_ensemble_csv(scene: Scene, out: Path, results) -> None:
+    cols = _columns(scene)
+    obs = [c for c in cols if c not in ("branch", "s", "t")]
+    ens_cols = cols + [f"{c}_sem" for c in obs]
+    tmp = out / "timeseries.csv.tmp"
+    tmp.unlink(missing_ok=True)
+    w = CsvAppender(tmp, ens_cols)
+    for label in _branch_labels(scene):
+        per = _records(results, label)
+        n = min(len(p) for p in per)
+        for k in range(n):
+            rows = [p[k] for p in per]
+            row = {"branch": label} if label else {}
+            for c in ["s", "t"] + obs:
+                vals = np.array([r[c] for r in rows], dtype=float)
+                row[c] = float(vals.mean())
+                if c in obs:
+                    row[f"{c}_sem"] = float(vals.std(ddof=1) / math.sqrt(len(vals)))
+            w.append(row)
+    w.close()
+    os.replace(tmp, out / "timeseries.csv")
+
+
+def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
+    obs = [c for c in _columns(scene) if c not in ("branch", "s", "t")]
+    branches = [b for res in results for b in res["branches"]]
+    n_acc = sum(b["n_acc_total"] for b in branches)
+    n_cand = sum(b["n_cand"] for b in branches)
+    cpu = sum(b["wall"] for b in branches)
+    final, steady = {}, {}
+    for label in _branch_labels(scene):
+        pre = f"{label}_" if label else ""
+        per = _records(results, label)
+        for c in obs:
+            final[pre + c] = float(np.mean([p[-1][c] for p in per]))
+            win = [np.array([r[c] for r in p if (r["t"] >= scene.steady_from_t
+                             if scene.steady_from_t is not None else r["s"] >= scene.steady_from)])
+                   for p in per]
+            steady[pre + c] = steady_average(win)
+        final[pre + "s"] = float(np.mean([p[-1]["s"] for p in per]))
+        final[pre + "t"] = float(np.mean([p[-1]["t"] for p in per]))
+    summary = {
+        "collisions_per_second": n_acc / wall if wall > 0 else float("nan"),
+        "collisions_per_second_per_core": n_acc / cpu if cpu > 0 else float("nan"),
+        "wall_time_s": wall,
+        "bound_violations": int(sum(b["violations"] for b in branches)),
+        "accepted_collisions": int(n_acc),
+        "candidate_pairs": int(n_cand),
+        "acceptance_ratio": n_acc / n_cand if n_cand else float("nan"),
+        "final": final,
+        "steady": steady,
+        "steady_window": ({"t_from": scene.steady_from_t} if scene.steady_from_t is not None
+                          else {"s_from": scene.steady_from}),
+        "units": {"T": f"scene units (T_ref = {scene.T_ref})",
+                  "t": "nu_ref t, nu_ref = K_dt n sigma^(d_t-1) sqrt(2 T_ref/m)",
+                  "s": "accepted collisions / N"},
+        "replicas": scene.replicas,
+        "scene": scene.to_dict(),
+    }
+    if scene.protocol["type"] == "mpemba":
+        summary["quench_state"] = {b["label"]: b["quench_state"] for b in branches[:2]}
+    resc = [(res["replica"], b["label"], *x) for res in results for b in res["branches"]
+            for x in b["rescalings"]]
+    if resc:
+        with open(out / "rescalings.csv", "w") as fh:
+            fh.write("replica,branch,s,t,factor\n")
+            for r in resc:
+                fh.write(",".join(repr(x) if isinstance(x, float) else str(x) for x in r) + "\n")
+    hists = [n for n in scene.record if n.startswith("hist_")]
+    if hists:
+        with open(out / "histograms.csv", "w") as fh:
+            fh.write("quantity,bin_lo,bin_hi,pdf_final,pdf_steady\n")
+            for h in hists:
+                e = HIST_EDGES[h]
+                fin = sum(np.asarray(b["hist_final"].get(h, 0)) for b in branches)
+                std = sum(np.asarray(b["hist"].get(h, 0)) for b in branches)
+                for k in range(len(e) - 1):
+                    width = e[k + 1] - e[k]
+                    pf = _pdf(fin, k, width)
+                    ps = _pdf(std, k, width)
+                    fh.write(f"{h},{e[k]!r},{e[k + 1]!r},{pf!r},{ps!r}\n")
+    return summary
+
+
+def _pdf(counts, k, width) -> float:
+    c = np.asarray(counts, dtype=float)
+    if c.ndim == 0 or c.sum() == 0:
+        return float("nan")
+    return float(c[k] / (c.sum() * width))
