@@ -1,0 +1,37 @@
+"""``kinetics-sym eval QUANTITY --dims {HD,HS} --alpha A --beta B --kappa K [--theta T] [--X X]``.
+
+Evaluates a named quantity of the numeric registry (:func:`kinetics_sym.numeric.evaluate`).
+"""
+from __future__ import annotations
+
+from kinetics_sym.cli._common import emit, parse_float
+
+__all__ = ["register", "run"]
+
+_PARAMS = ("alpha", "beta", "kappa", "theta", "X")
+
+
+def register(subparsers) -> None:
+    from kinetics_sym.numeric import list_quantities
+
+    p = subparsers.add_parser(
+        "eval", help="evaluate a named quantity (MA production rates, theta_hcs, ...)",
+        description=f"Quantities: {', '.join(list_quantities())}.")
+    p.add_argument("quantity", help="quantity name, e.g. theta_hcs, xi_t, zeta")
+    p.add_argument("--dims", help="HD (disks) or HS (spheres)")
+    p.add_argument("--approx", default="ma", help="approximation (default: ma)")
+    for name in _PARAMS:
+        p.add_argument(f"--{name}", metavar=name[0].upper() if name != "X" else "X")
+    p.add_argument("--json", action="store_true", help="print a JSON record")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from kinetics_sym.numeric import evaluate
+
+    params = {n: parse_float(n, getattr(args, n)) for n in _PARAMS}
+    params = {k: v for k, v in params.items() if v is not None}
+    value = evaluate(args.quantity, args.dims, approx=args.approx, **params)
+    emit(args.quantity, float(value), {"dims": args.dims, "approx": args.approx, **params},
+         args.json)
+    return 0
