@@ -27,9 +27,11 @@ from kinetics_sym.codegen import GENERATOR_VERSION, generate_module, rewrite_sta
 from kinetics_sym.symbols import X, alpha, beta, kappa, theta
 
 __all__ = ["TOPICS", "StageTimer", "build_generated", "build_tables", "regenerate",
-           "GENERATED_DIR", "MOMENT_ORDERS"]
+           "run_script", "GENERATED_DIR", "REPO_TABLES_DIR", "MOMENT_ORDERS"]
 
 GENERATED_DIR = Path(__file__).resolve().parent / "generated"
+#: ``tables/`` of the source checkout (editable install / repository layout).
+REPO_TABLES_DIR = Path(__file__).resolve().parent.parent / "tables"
 MOMENT_ORDERS = ((0, 2, 4, 6), (0, 2, 4, 6), (0, 1, 2))
 NUMERIC_DIMS = ("HD", "HS")
 _RATES = ("zeta_Omega", "xi_t", "xi_r", "zeta")
@@ -212,4 +214,30 @@ def _update_metadata(tables_dir: Path, records: dict) -> dict:
     meta.setdefault("topics", {}).update(records)
     tables_dir.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    return meta
+
+
+def run_script(topics: Iterable[str], argv: list[str] | None = None) -> dict:
+    """Command-line driver of the ``derivations/<topic>.py`` scripts.
+
+    Regenerates the generated modules and tables of ``topics`` (by default into the source
+    tree) and prints one line per stage with its time and expression size.
+    """
+    import argparse
+
+    parser = argparse.ArgumentParser(description=f"Regenerate topics: {', '.join(topics)}")
+    parser.add_argument("--tables-dir", default=str(REPO_TABLES_DIR))
+    parser.add_argument("--generated-dir", default=str(GENERATED_DIR))
+    args = parser.parse_args(argv)
+    meta = regenerate(topics, tables_dir=args.tables_dir, generated_dir=args.generated_dir,
+                      with_generated=True)
+    for topic in topics:
+        record = meta["topics"][topic]
+        for stage in record["stages"]:
+            ops = stage.get("count_ops")
+            size = sum(ops.values()) if isinstance(ops, dict) else ops
+            print(f"{topic:>16}  {stage['seconds']:9.3f} s  ops={size}  {stage['stage']}")
+        print(f"{topic:>16}  {record['total_seconds']:9.3f} s  total")
+    for path in meta["changed"]:
+        print(f"wrote {path}")
     return meta
