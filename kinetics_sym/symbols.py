@@ -28,3 +28,9 @@ K_dt = sp.sqrt(2) * sp.pi ** ((d_t - 1) / 2) / sp.gamma(d_t / 2)
 Omega_dt = 2 * sp.pi ** (d_t / 2) / sp.gamma(d_t / 2)
 
 PARAMETERS = {"alpha": alpha, "beta": beta, "kappa": kappa, "theta": theta, "X": X}
+
+#: Placeholders for one-particle polynomials psi(c^2, w^2, c.w) and Sonine weight factors.
+c_sq = sp.Symbol("c_sq", nonnegative=True)
+w_sq = sp.Symbol("w_sq", nonnegative=True)
+c_dot_w = sp.Symbol("c_dot_w", real=True)
+__all__ += ["c_sq", "w_sq", "c_dot_w"]

@@ -1,0 +1,368 @@
+"""Exact collisional integrals of one-particle polynomials psi(c^2, w^2, c.w), two routes.
+
+The reduced collisional integral (thesis Eq. coll_integral_I_cal)
+    I[psi] = int dcw1 dcw2 int_+ dsigma (c12.sigma) phi1 phi2 (B_12 - 1) psi(cw1)
+and the collisional moments mu_pq^(r) = -I[c^p w^q (c.w)^r] (Eq. coll_mom_IRHS_def) are computed
+for a two-temperature Maxwellian phi_M(c) phi_M(w), optionally with a mean spin (X-tilde) or with
+polynomial (Sonine) factors on particle 1 and particle 2.
+
+Isotropy fixes sigma = e_1: int_+ dsigma -> Omega_{d_t} E[Theta(g_1) g_1 ...] with g = c12.
+
+* ``general`` route, symbolic (d_t, d_r): translational space = sigma direction + (d_t-1)
+  transverse directions; rotational space = (d_t-1) components coupled by the cross product to
+  the transverse directions (identified with them by the orthogonal map W -> sigma x W) plus
+  d_r-d_t+1 uncoupled components. Transverse and uncoupled averages are isotropic Gaussian
+  moments in symbolic dimension (:class:`~kinetics_sym.derive.gaussian.IsotropicWick`).
+* ``HD`` / ``HS`` routes: explicit Cartesian components and explicit cross products, with only
+  one-dimensional Gaussian moments. Both routes must agree when the general one is specialised.
+
+Mean spin: the direction of Omega_bar is averaged over the sphere (equivalent to averaging sigma
+for rotationally invariant psi) by replacing w0 with lam*z, z ~ N(0, 1/2), and mapping lam^(2k) to
+|w0|^(2k) Gamma(d_r/2)/Gamma(d_r/2+k), |w0|^2 = d_r X/2, so that <w^2> = d_r/2 still holds.
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+from fractions import Fraction
+from functools import lru_cache
+
+import sympy as sp
+from sympy.polys.rings import ring
+from sympy.polys.domains import QQ
+
+from kinetics_sym.cache import disk_cached
+from kinetics_sym.derive.collision_rules import cross, dot
+from kinetics_sym.derive.gaussian import (IsotropicWick, full_line_moment, half_line_moment,
+                                          poly_mul)
+from kinetics_sym.symbols import (K_dt, X, alpha_bar, beta_bar, c_dot_w, c_sq, d_r, d_t, kappa,
+                                  theta, w_sq)
+
+__all__ = ["ROUTES", "collisional_integral", "collisional_moment", "mean_spin_integral"]
+
+ROUTES = ("general", "HD", "HS")
+_PARAMS = ("ab", "bb", "s", "t", "rho", "lam")
+_HALF = Fraction(1, 2)
+
+
+def _param_values(mean_spin: bool):
+    return {"ab": alpha_bar, "bb": beta_bar, "s": sp.sqrt(theta / kappa),
+            "t": 1 / sp.sqrt(kappa * theta), "rho": sp.sqrt(1 - X) if mean_spin else 1,
+            "lam": sp.Integer(1)}
+
+
+def _lam_weight(k2: int):
+    """Factor replacing lam**k2 (direction average of the mean spin, see module notes)."""
+    if k2 % 2:
+        return sp.Integer(0)
+    k = k2 // 2
+    return (d_r * X / 2) ** k / sp.rf(d_r / 2, k)
+
+
+# --------------------------------------------------------------------------- general route
+class _GeneralSpace:
+    """Ring and variables of the general-(d_t, d_r) route."""
+
+    def __init__(self, mean_spin: bool):
+        self.mean_spin = mean_spin
+        tvars = ["gT", "GT", "U1", "U2"] + (["Z"] if mean_spin else [])
+        uvars = ["u1", "u2"] + (["z"] if mean_spin else [])
+        tvar = [1, Fraction(1, 4), _HALF, _HALF] + ([_HALF] if mean_spin else [])
+        self.wick_t = IsotropicWick(tvar)
+        self.wick_u = IsotropicWick([_HALF] * len(uvars))
+        self.tnames, self.unames = tvars, uvars
+        names = (["g1", "G1"] + [f"T_{a}_{b}" for a, b in self.wick_t.pairs]
+                 + [f"U_{a}_{b}" for a, b in self.wick_u.pairs] + list(_PARAMS))
+        self.ring, *gens = ring(",".join(names), QQ)
+        self.gens = dict(zip(names, gens))
+        self.n_t, self.n_u = len(self.wick_t.pairs), len(self.wick_u.pairs)
+
+    def tdot(self, x: dict, y: dict):
+        """Scalar product of transverse vectors given as {index: ring coefficient}."""
+        out = self.ring.zero
+        for a, ca in x.items():
+            for b, cb in y.items():
+                i, j = min(a, b), max(a, b)
+                out += ca * cb * self.gens[f"T_{i}_{j}"]
+        return out
+
+    def udot(self, x: dict, y: dict):
+        out = self.ring.zero
+        for a, ca in x.items():
+            for b, cb in y.items():
+                i, j = min(a, b), max(a, b)
+                out += ca * cb * self.gens[f"U_{i}_{j}"]
+        return out
+
+
+def _general_state(space: _GeneralSpace):
+    """Pre- and post-collisional (c^2, w^2) of particles 1 and 2 in the general route."""
+    g = space.gens
+    one = space.ring.one
+    ab, bb, s, t, rho, lam = (g[p] for p in _PARAMS)
+    gT, GT, U1, U2 = 0, 1, 2, 3
+    # longitudinal components and transverse / uncoupled vectors as {index: coefficient}
+    c1l, c2l = g["G1"] + g["g1"] / 2, g["G1"] - g["g1"] / 2
+    c1t = {GT: one, gT: one / 2}
+    c2t = {GT: one, gT: -one / 2}
+    w1t, w2t = {U1: rho}, {U2: rho}
+    w1u, w2u = {0: rho}, {1: rho}
+    if space.mean_spin:
+        w1t[4] = w2t[4] = lam
+        w1u[2] = w2u[2] = lam
+    # q = abar g1 e1 + bbar (gT - s (W1 + W2)) in the transverse space
+    qt = defaultdict(lambda: space.ring.zero)
+    qt[gT] += bb
+    for vec in (w1t, w2t):
+        for k, v in vec.items():
+            qt[k] += -bb * s * v
+    ql = ab * g["g1"]
+    c1pl, c2pl = c1l - ql, c2l + ql
+    c1pt = _lin(c1t, qt, -1)
+    c2pt = _lin(c2t, qt, 1)
+    w1pt = _lin(w1t, qt, t)
+    w2pt = _lin(w2t, qt, t)
+    pre = [(c1l**2 + space.tdot(c1t, c1t), space.tdot(w1t, w1t) + space.udot(w1u, w1u)),
+           (c2l**2 + space.tdot(c2t, c2t), space.tdot(w2t, w2t) + space.udot(w2u, w2u))]
+    post = [(c1pl**2 + space.tdot(c1pt, c1pt), space.tdot(w1pt, w1pt) + space.udot(w1u, w1u)),
+            (c2pl**2 + space.tdot(c2pt, c2pt), space.tdot(w2pt, w2pt) + space.udot(w2u, w2u))]
+    w0 = {4: lam} if space.mean_spin else {}
+    w0u = {2: lam} if space.mean_spin else {}
+    spin = (space.tdot(w1t, w0) + space.udot(w1u, w0u),
+            space.tdot(w1pt, w0) + space.udot(w1u, w0u))
+    return pre, post, spin
+
+
+def _lin(x: dict, y: dict, c):
+    out = dict(x)
+    for k, v in y.items():
+        out[k] = out.get(k, 0) + c * v
+    return out
+
+
+def _general_expectation(space: _GeneralSpace, element):
+    """Omega_{d_t} E[Theta(g1) ...] of a ring element, as a SymPy expression."""
+    nt, nu = space.n_t, space.n_u
+    acc: dict = defaultdict(dict)
+    for mono, coeff in element.terms():
+        a, b = mono[0], mono[1]
+        if b % 2:
+            continue
+        half, has_rt = half_line_moment(a)
+        scalar = (Fraction(int(coeff.numerator), int(coeff.denominator)) * half
+                  * full_line_moment(b, Fraction(1, 4)))
+        if not scalar:
+            continue
+        pt = space.wick_t.moment(mono[2:2 + nt])
+        pu = space.wick_u.moment(mono[2 + nt:2 + nt + nu])
+        key = (mono[2 + nt + nu:], has_rt)
+        bucket = acc[key]
+        for i, x in enumerate(pt):
+            for j, y in enumerate(pu):
+                if x and y:
+                    bucket[(i, j)] = bucket.get((i, j), 0) + scalar * x * y
+    n_t, n_u = d_t - 1, d_r - d_t + 1
+    vals = _param_values(space.mean_spin)
+    rt = 1 / sp.sqrt(2 * sp.pi)
+    terms = []
+    for (pmono, has_rt), bucket in acc.items():
+        poly_n = sp.Add(*[sp.Rational(c.numerator, c.denominator) * n_t**i * n_u**j
+                          for (i, j), c in bucket.items() if c])
+        factor = sp.Mul(*[vals[p] ** e for p, e in zip(_PARAMS[:-1], pmono[:-1])])
+        factor *= _lam_weight(pmono[-1])
+        terms.append(poly_n * factor * (rt if has_rt else 1))
+    total = sp.Add(*terms)
+    omega = 2 * sp.pi ** (d_t / 2) / sp.gamma(d_t / 2)
+    return omega * total
+
+
+# --------------------------------------------------------------------------- explicit routes
+class _ExplicitSpace:
+    """Ring and Cartesian variables of the explicit HD (embedded in 3D) or HS route."""
+
+    def __init__(self, dims: str, mean_spin: bool):
+        self.dims, self.mean_spin = dims, mean_spin
+        tr = ("x", "y") if dims == "HD" else ("x", "y", "z")
+        ro = ("z",) if dims == "HD" else ("x", "y", "z")
+        names, self.variance = [], {}
+        for vec, var, comps in (("g", 1, tr), ("G", Fraction(1, 4), tr), ("u1", _HALF, ro),
+                                ("u2", _HALF, ro)) + ((("z0", _HALF, ro),) if mean_spin else ()):
+            for c in comps:
+                names.append(f"{vec}{c}")
+                self.variance[f"{vec}{c}"] = Fraction(var)
+        self.names = names
+        self.ring, *gens = ring(",".join(names + list(_PARAMS)), QQ)
+        self.gens = dict(zip(names + list(_PARAMS), gens))
+        zero = self.ring.zero
+
+        def vec3(prefix, comps):
+            return [self.gens[f"{prefix}{c}"] if c in comps else zero for c in "xyz"]
+
+        self.vec3 = vec3
+        self.tr, self.ro = tr, ro
+
+
+def _explicit_state(space: _ExplicitSpace):
+    g = space.gens
+    ab, bb, s, t, rho, lam = (g[p] for p in _PARAMS)
+    gv, Gv = space.vec3("g", space.tr), space.vec3("G", space.tr)
+    c1 = [G + x / 2 for G, x in zip(Gv, gv)]
+    c2 = [G - x / 2 for G, x in zip(Gv, gv)]
+    w0 = space.vec3("z0", space.ro) if space.mean_spin else [space.ring.zero] * 3
+    w1 = [rho * u + lam * z for u, z in zip(space.vec3("u1", space.ro), w0)]
+    w2 = [rho * u + lam * z for u, z in zip(space.vec3("u2", space.ro), w0)]
+    e1 = [space.ring.one, space.ring.zero, space.ring.zero]
+    w12 = [(a + b) / 2 for a, b in zip(w1, w2)]
+    sc = gv[0]
+    sxw = cross(e1, w12)
+    q = [ab * sc * si + bb * (ci - sc * si - 2 * s * xi) for ci, si, xi in zip(gv, e1, sxw)]
+    sxq = cross(e1, q)
+    c1p = [a - b for a, b in zip(c1, q)]
+    c2p = [a + b for a, b in zip(c2, q)]
+    w1p = [a - t * b for a, b in zip(w1, sxq)]
+    w2p = [a - t * b for a, b in zip(w2, sxq)]
+    pre = [(dot(c1, c1), dot(w1, w1), dot(c1, w1)), (dot(c2, c2), dot(w2, w2), dot(c2, w2))]
+    post = [(dot(c1p, c1p), dot(w1p, w1p), dot(c1p, w1p)),
+            (dot(c2p, c2p), dot(w2p, w2p), dot(c2p, w2p))]
+    spin = (dot(w1, w0), dot(w1p, w0))
+    return pre, post, spin
+
+
+def _explicit_expectation(space: _ExplicitSpace, element):
+    names = space.names
+    dt_val = 2 if space.dims == "HD" else 3
+    dr_val = 1 if space.dims == "HD" else 3
+    vals = _param_values(space.mean_spin)
+    rt = 1 / sp.sqrt(2 * sp.pi)
+    acc: dict = defaultdict(lambda: Fraction(0))
+    for mono, coeff in element.terms():
+        value = Fraction(int(coeff.numerator), int(coeff.denominator))
+        has_rt = False
+        for name, e in zip(names, mono):
+            if name == "gx":
+                m, has_rt = half_line_moment(e)
+            else:
+                m = full_line_moment(e, space.variance[name])
+            value *= m
+            if not value:
+                break
+        if value:
+            acc[(mono[len(names):], has_rt)] += value
+    terms = []
+    for (pmono, has_rt), c in acc.items():
+        if not c:
+            continue
+        factor = sp.Mul(*[vals[p] ** e for p, e in zip(_PARAMS[:-1], pmono[:-1])])
+        factor *= _lam_weight(pmono[-1]).subs(d_r, dr_val)
+        terms.append(sp.Rational(c.numerator, c.denominator) * factor * (rt if has_rt else 1))
+    total = sp.Add(*terms)
+    omega = 2 * sp.pi ** sp.Rational(dt_val, 2) / sp.gamma(sp.Rational(dt_val, 2))
+    return omega * total
+
+
+# --------------------------------------------------------------------------- shared driver
+@lru_cache(maxsize=None)
+def _space(route: str, mean_spin: bool):
+    if route == "general":
+        space = _GeneralSpace(mean_spin)
+        return space, _general_state(space), _general_expectation
+    space = _ExplicitSpace(route, mean_spin)
+    return space, _explicit_state(space), _explicit_expectation
+
+
+def _monomial_value(state, particle: int, mono: tuple, which: str):
+    c2, w2 = state[particle][0], state[particle][1]
+    out = c2 ** mono[0] * w2 ** mono[1]
+    if mono[2]:
+        if len(state[particle]) < 3:
+            raise ValueError("c.w moments (r > 0) need explicit HS coordinates: dims='HS' "
+                             f"(or 'HD', where c.w = 0); got the {which} route")
+        out *= state[particle][2] ** mono[2]
+    return out
+
+
+@disk_cached
+def _basic_integral(route: str, psi_mono: tuple, w1_mono: tuple, w2_mono: tuple,
+                    mean_spin: bool):
+    """I[c^2i w^2j (c.w)^k] with weight monomials on particles 1 and 2 (exponent triples)."""
+    space, (pre, post, _), expect = _space(route, mean_spin)
+    g1 = space.gens["g1"] if route == "general" else space.gens["gx"]
+    weight = (_monomial_value(pre, 0, w1_mono, route) * _monomial_value(pre, 1, w2_mono, route))
+    delta = (_monomial_value(post, 0, psi_mono, route)
+             - _monomial_value(pre, 0, psi_mono, route))
+    return expect(space, g1 * delta * weight)
+
+
+def _monomials(poly_expr):
+    poly = sp.Poly(sp.sympify(poly_expr), c_sq, w_sq, c_dot_w)
+    return poly.terms()
+
+
+def _check_route(dims: str) -> str:
+    if dims not in ROUTES:
+        raise ValueError(f"dims={dims!r} is not allowed; allowed values: {', '.join(ROUTES)}")
+    return dims
+
+
+def collisional_integral(psi, dims: str = "general", weight1=1, weight2=1,
+                         mean_spin: bool = False):
+    """Reduced collisional integral I[psi] of thesis Eq. (coll_integral_I_cal).
+
+    Parameters
+    ----------
+    psi : sympy expression
+        Polynomial in ``c_sq`` (c^2), ``w_sq`` (w^2) and ``c_dot_w`` (c.w) of particle 1
+        (symbols from :mod:`kinetics_sym.symbols`); coefficients may depend on d_t, d_r.
+    dims : {"general", "HD", "HS"}
+        Route: symbolic (d_t, d_r), or explicit disk / sphere coordinates.
+    weight1, weight2 : sympy expression
+        Polynomial factors multiplying phi_M on particles 1 and 2 (same placeholders), e.g.
+        1 + a20 S_2(c^2). The distribution is phi_M(c1) phi_M(w1) weight1 x (same for 2).
+    mean_spin : bool
+        If True the rotational Maxwellian carries a mean spin with X-tilde = ``X``.
+
+    Returns
+    -------
+    sympy.Expr
+        In alpha, beta, kappa, theta (and X, d_t, d_r as applicable).
+    """
+    route = _check_route(dims)
+    total = sp.Integer(0)
+    for pm, pc in _monomials(psi):
+        for am, ac in _monomials(weight1):
+            for bm, bc in _monomials(weight2):
+                total += pc * ac * bc * _basic_integral(route, pm, am, bm, mean_spin)
+    return total
+
+
+def collisional_moment(p: int, q: int, r: int = 0, dims: str = "general", weight1=1,
+                       weight2=1):
+    """mu_pq^(r) = -I[c^p w^q (c.w)^r], thesis Eq. (coll_mom_IRHS_def), p and q even.
+
+    >>> from kinetics_sym.symbols import alpha, beta, kappa, theta
+    >>> mu = collisional_moment(2, 0, 0, "HD").subs(beta, -1)   # smooth disks
+    >>> sp.simplify(mu - sp.sqrt(2*sp.pi)*(1 - alpha**2)/2)
+    0
+    """
+    for name, v in (("p", p), ("q", q)):
+        if v < 0 or v % 2:
+            raise ValueError(f"{name}={v!r} is not allowed; allowed: even integers >= 0")
+    if r < 0:
+        raise ValueError(f"r={r!r} is out of range; allowed: integers >= 0")
+    psi = c_sq ** (p // 2) * w_sq ** (q // 2) * c_dot_w**r
+    if dims == "HD" and r > 0:
+        return sp.Integer(0)  # c lies in the plane, omega is normal to it
+    return -collisional_integral(psi, dims, weight1, weight2)
+
+
+@disk_cached
+def mean_spin_integral(dims: str = "general"):
+    """I[w . w0] / |w0|^2 with a mean spin w0 (direction-averaged), used for zeta_Omega*."""
+    route = _check_route(dims)
+    space, (pre, post, spin), expect = _space(route, True)
+    g1 = space.gens["g1"] if route == "general" else space.gens["gx"]
+    value = expect(space, g1 * (spin[1] - spin[0]))
+    dr_val = {"general": d_r, "HD": 1, "HS": 3}[route]
+    return sp.expand(value / (dr_val * X / 2))
+
+
+_ = K_dt  # K_dt is the natural unit of these integrals (mu_20 = d_t K_dt xi_t*/2)
