@@ -6,7 +6,8 @@ Simulation units: m = sigma = 1, n sigma^(d_t-1) = 1, T_ref = 1 (T_wn or T_b), a
 
 * Splitting thermostat (thesis Eqs. ``eom_ST_pos_vel_ang`` and ``ST_eqs_scheme``)::
 
-      v <- v + sqrt(nu_wn T_wn (1-eps)/(2m) dt) Y_t,   w <- w + sqrt(nu_wn T_wn eps d_t/(2 I d_r) dt) Y_r
+      v <- v + sqrt(nu_wn T_wn (1-eps)/(2m) dt) Y_t,
+      w <- w + sqrt(nu_wn T_wn eps d_t/(2 I d_r) dt) Y_r
 
   i.e. variances (1-eps)/2 dt* and eps d_t/(2 I d_r) dt* in units T_wn = 1, I = kappa/4.
 * Langevin drag with xi(v) = xi0 (1 + gamma m v^2/T_b), Ito scheme with

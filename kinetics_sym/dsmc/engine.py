@@ -19,7 +19,6 @@ import json
 import math
 import time
 from dataclasses import asdict
-from pathlib import Path
 
 import numpy as np
 from scipy import special
