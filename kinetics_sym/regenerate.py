@@ -64,14 +64,14 @@ class StageTimer:
         return value
 
 
-def _derive():
-    from kinetics_sym.derive import moments, production, two_body
-    return production, moments, two_body
+def _derive(name: str):
+    """The derive-layer module ``kinetics_sym.derive.<name>`` (imported on first use)."""
+    return importlib.import_module(f"kinetics_sym.derive.{name}")
 
 
 # --------------------------------------------------------------------------- generated modules
 def _production_module(timer: StageTimer) -> str:
-    production, _, _ = _derive()
+    production = _derive("production")
     exprs, docs = {}, {}
     for dims in NUMERIC_DIMS:
         rates = timer.run(f"derive.production_rates_ma[{dims}]", production.production_rates_ma,
@@ -93,7 +93,7 @@ def _production_module(timer: StageTimer) -> str:
 
 
 def _moment_module(timer: StageTimer, dims: str) -> str:
-    _, moments, _ = _derive()
+    moments = _derive("moments")
     exprs, docs = {}, {}
     for p in MOMENT_ORDERS[0]:
         for q in MOMENT_ORDERS[1]:
@@ -127,13 +127,14 @@ def build_tables(topics: Iterable[str], timer: StageTimer | None = None) -> dict
     from kinetics_sym import tables
 
     timer = timer or StageTimer()
-    production, _, two_body = _derive()
     out = {}
     for topic in topics:
         if topic == "two_body":
-            epr = timer.run("derive.epr_two_body_table", two_body.epr_two_body_table)
+            epr = timer.run("derive.epr_two_body_table",
+                            _derive("two_body").epr_two_body_table)
             out.update(timer.run("tables.epr_2body", tables.format_epr_2body, epr))
         elif topic == "production_rates":
+            production = _derive("production")
             rates = {d: timer.run(f"derive.production_rates_ma[{d}]",
                                   production.production_rates_ma, d)
                      for d in ("general", *NUMERIC_DIMS)}
