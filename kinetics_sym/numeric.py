@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinetics_sym.model import check_order, check_param, get_dims
+from kinetics_sym.model import RANGES, check_order, check_param, get_dims
 
 __all__ = [
     "Quantity", "QUANTITIES", "register_quantity", "list_quantities", "evaluate",
@@ -84,7 +84,6 @@ def evaluate(quantity: str, dims: str, approx: str = "ma", **params):
                              f"allowed parameters: {', '.join(allowed)}")
     for key in entry.params:
         if params.get(key) is None:
-            from kinetics_sym.model import RANGES
             raise ValueError(f"{key} is required for {quantity}; allowed range: "
                              f"{RANGES[key][4]}")
     return entry.func(dims, **{k: v for k, v in params.items() if v is not None})

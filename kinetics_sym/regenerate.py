@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import importlib
 import json
+import os
 import platform
 import sys
 import time
@@ -109,14 +110,43 @@ def _moment_module(timer: StageTimer, dims: str) -> str:
                      docs=docs, regenerate="python derivations/moments.py")
 
 
-def build_generated(topics: Iterable[str], timer: StageTimer | None = None) -> dict[str, str]:
-    """Sources of the generated modules of ``topics``: ``{"production_ma.py": text, ...}``."""
+def _moment_job(order: tuple) -> None:
+    p, q, r, dims = order
+    _derive("moments").collisional_moment(p, q, r, dims)
+
+
+def _prefetch_moments(jobs: int) -> None:
+    """Fill the disk cache with every moment using ``jobs`` worker processes (cold runs).
+
+    Results travel through the on-disk cache, so the main process then only loads ``srepr``
+    text. Largest orders are submitted first. No-op for ``jobs <= 1`` or without disk cache.
+    """
+    if jobs <= 1 or os.environ.get("KINETICS_SYM_NO_DISK_CACHE"):
+        return
+    from concurrent.futures import ProcessPoolExecutor
+
+    orders = [(p, q, r, d) for d in NUMERIC_DIMS for p in MOMENT_ORDERS[0]
+              for q in MOMENT_ORDERS[1] for r in MOMENT_ORDERS[2] if not (d == "HD" and r)]
+    orders.sort(key=lambda o: (o[3] == "HS", o[0] + o[1] + 2 * o[2]), reverse=True)
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        list(pool.map(_moment_job, orders))
+
+
+def build_generated(topics: Iterable[str], timer: StageTimer | None = None,
+                    jobs: int | None = None) -> dict[str, str]:
+    """Sources of the generated modules of ``topics``: ``{"production_ma.py": text, ...}``.
+
+    ``jobs`` worker processes (default: ``os.cpu_count()``) pre-compute the collisional moments
+    into the disk cache before the (sequential, deterministic) code generation.
+    """
     timer = timer or StageTimer()
     out = {}
     for topic in topics:
         if topic == "production_rates":
             out["production_ma.py"] = _production_module(timer)
         elif topic == "moments":
+            timer.run("derive.prefetch_moments[parallel]", _prefetch_moments,
+                      (os.cpu_count() or 1) if jobs is None else jobs)
             for dims in NUMERIC_DIMS:
                 out[f"moments_ma_{dims.lower()}.py"] = _moment_module(timer, dims)
     return out

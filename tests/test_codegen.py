@@ -7,8 +7,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from kinetics_sym.codegen import (CodegenError, generate_module, input_hash, print_numpy,
-                                  rewrite_stable)
+from kinetics_sym.codegen import (
+    CodegenError,
+    generate_module,
+    input_hash,
+    print_numpy,
+    rewrite_stable,
+)
 from kinetics_sym.symbols import X, alpha, beta, kappa, theta
 from kinetics_sym.testing import assert_sym_equal
 

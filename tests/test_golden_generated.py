@@ -10,8 +10,13 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from kinetics_sym.regenerate import (GENERATED_DIR, REPO_TABLES_DIR, build_generated,
-                                     build_tables, regenerate)
+from kinetics_sym.regenerate import (
+    GENERATED_DIR,
+    REPO_TABLES_DIR,
+    build_generated,
+    build_tables,
+    regenerate,
+)
 
 TABLE_TOPICS = ["two_body", "production_rates"]
 

@@ -10,11 +10,10 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
+from thesis_ma_oracle import production_rates_thesis, theta_hcs_thesis
 
 from kinetics_sym import numeric
 from kinetics_sym.symbols import X, alpha, beta, kappa, theta
-
-from thesis_ma_oracle import production_rates_thesis, theta_hcs_thesis
 
 RNG = np.random.default_rng(20240613)
 N = 6

@@ -6,6 +6,7 @@ Reduced collisional moment mu_PQ^(R), Maxwellian approximation, zero mean spin
 from __future__ import annotations
 
 from kinetics_sym.cli._common import emit, parse_float, parse_int
+from kinetics_sym.model import RANGES
 
 __all__ = ["register", "run"]
 
@@ -30,7 +31,6 @@ def run(args) -> int:
     params = {n: parse_float(n, getattr(args, n)) for n in _PARAMS}
     for name, value in params.items():
         if value is None:
-            from kinetics_sym.model import RANGES
             raise ValueError(f"--{name} is required; allowed range: {RANGES[name][4]}")
     value = collisional_moment(order["p"], order["q"], order["r"], args.dims, **params)
     quantity = f"mu_{order['p']}{order['q']}^({order['r']})"
