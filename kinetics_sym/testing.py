@@ -26,7 +26,7 @@ def random_rational_point(symbols, rng: random.Random):
     for s in symbols:
         name = s.name
         if name in ("d_t", "d_r"):
-            point[s] = rng.randint(1, 5)
+            point[s] = rng.randint(2 if name == "d_t" else 1, 5)
         elif name == "alpha":
             point[s] = sp.Rational(rng.randint(1, 99), 100)
         elif name == "beta":

@@ -101,14 +101,16 @@ def reduced_collision(c1, c2, w1, w2, s, abar, bbar, sqrt_theta_over_kappa, inv_
 
 
 def energy_change(v1, v2, w1, w2, s):
-    """Thesis Eq. (conservation_energy_IRHS): the predicted E' - E of one collision (m = sigma = 1).
+    """Energy change E' - E of one collision (m = sigma = 1), derived form.
 
-    -(1-alpha^2)/4 (s.v12)^2 - kappa/(1+kappa) (1-beta^2)/4 |s x (s x v12 + 2 S12)|^2.
+    E' - E = -(1-alpha^2)/4 (s.v12)^2 - kappa/(1+kappa) (1-beta^2)/4 |g_t|^2, where
+    g_t = s x (s x v12 + S12) is the tangential contact velocity (up to sign) and
+    S12 = (omega_1 + omega_2)/2. Thesis Eq. (conservation_energy_IRHS) prints 2 S12 in place of
+    S12: a misprint (see docs/discrepancies.md and tests/test_collision_rules.py).
     """
     v12 = [a - b for a, b in zip(v1, v2)]
     s12 = [(a + b) / 2 for a, b in zip(w1, w2)]
-    inner = [a + 2 * b for a, b in zip(cross(s, v12), s12)]
+    inner = [a + b for a, b in zip(cross(s, v12), s12)]
     outer = cross(s, inner)
     return (-(1 - alpha**2) / 4 * dot(s, v12) ** 2
             - kappa / (1 + kappa) * (1 - beta**2) / 4 * dot(outer, outer))
-

@@ -223,6 +223,7 @@ def _explicit_state(space: _ExplicitSpace):
     pre = [(dot(c1, c1), dot(w1, w1), dot(c1, w1)), (dot(c2, c2), dot(w2, w2), dot(c2, w2))]
     post = [(dot(c1p, c1p), dot(w1p, w1p), dot(c1p, w1p)),
             (dot(c2p, c2p), dot(w2p, w2p), dot(c2p, w2p))]
+    w0 = [lam * z for z in w0]
     spin = (dot(w1, w0), dot(w1p, w0))
     return pre, post, spin
 
