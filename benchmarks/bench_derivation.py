@@ -41,14 +41,17 @@ def _tables_cmd(out: str) -> list[str]:
     return base + ["tables", "--out", out]
 
 
-def measure(warm_runs: int, skip_cold: bool) -> dict:
+def measure(warm_runs: int, skip_cold: bool, cold_topics: list[str] | None = None) -> dict:
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, KINETICS_SYM_CACHE_DIR=str(Path(tmp) / "cache"))
         out_tables, out_gen = str(Path(tmp) / "tables"), str(Path(tmp) / "generated")
         if not skip_cold:
-            results["cold"] = _timed([sys.executable, "derivations/all.py", "--tables-dir",
-                                      out_tables, "--generated-dir", out_gen], env)
+            cmd = [sys.executable, "derivations/all.py", "--tables-dir", out_tables,
+                   "--generated-dir", out_gen]
+            results["cold"] = _timed(cmd + (["--topics", *cold_topics] if cold_topics else []),
+                                     env)
+            results["cold_topics"] = cold_topics or ["all"]
         else:
             env = dict(os.environ)  # warm: the user's cache
         _timed(_tables_cmd(out_tables), env)  # make sure the cache is warm
@@ -72,7 +75,8 @@ def render(results: dict) -> str:
              "|---|---:|---:|---:|"]
     base = results["baseline"]
     if "cold" in results:
-        lines.append(f"| cold regeneration of everything (`derivations/all.py`, empty cache) "
+        lines.append(f"| cold regeneration, topics {', '.join(results['cold_topics'])} "
+                     "(`derivations/all.py`, empty cache) "
                      f"| {results['cold']:.1f} | < {TARGETS['cold']:.0f} | "
                      f"{results['cold'] / base:.0f}x |")
     lines.append(f"| warm `kinetics-sym tables` (median of {len(results['warm_runs'])}) | "
@@ -97,8 +101,10 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--warm-runs", type=int, default=5)
     parser.add_argument("--skip-cold", action="store_true")
+    parser.add_argument("--cold-topics", nargs="+", default=None,
+                        help="restrict the cold run to these topics (default: all)")
     args = parser.parse_args(argv)
-    results = measure(args.warm_runs, args.skip_cold)
+    results = measure(args.warm_runs, args.skip_cold, args.cold_topics)
     text = render(results)
     write_section(text)
     print(text)

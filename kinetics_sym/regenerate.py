@@ -259,7 +259,9 @@ def run_script(topics: Iterable[str], argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=f"Regenerate topics: {', '.join(topics)}")
     parser.add_argument("--tables-dir", default=str(REPO_TABLES_DIR))
     parser.add_argument("--generated-dir", default=str(GENERATED_DIR))
+    parser.add_argument("--topics", nargs="+", choices=list(TOPICS), default=list(topics))
     args = parser.parse_args(argv)
+    topics = args.topics
     meta = regenerate(topics, tables_dir=args.tables_dir, generated_dir=args.generated_dir,
                       with_generated=True)
     for topic in topics:
