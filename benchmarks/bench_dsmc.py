@@ -1,12 +1,17 @@
 """DSMC performance benchmark (not a test): collisions/s, speed-up vs a per-pair loop, memory.
 
-Run ``python benchmarks/bench_dsmc.py [--quick]``; prints a Markdown table for docs/benchmarks.md.
-All figures are medians over several repetitions, at the default per-step collision probability
-of the scene (run.collision_prob = 0.02), free cooling, N = 1e5, one core.
+Run ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dsmc.py [--quick]``; prints Markdown tables
+for docs/benchmarks.md. Setup: free cooling, alpha = 0.9, kappa = 0.4, N = 1e5, one process (one
+core), at the scene's default per-step collision probability (``run.collision_prob``). Every
+figure is a median over repetitions; each repetition runs the engine and then the plain per-pair
+Python loop of the same algorithm (:func:`kinetics_sym.dsmc.collisions.collide_pairs_loop`) on
+the engine's final state, so that the speed-up is a ratio measured under the same machine load.
+The 1-minute load average is printed next to each row (the machine may be shared).
 """
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 import statistics
@@ -20,7 +25,7 @@ from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_
 from kinetics_sym.dsmc.engine import Branch
 from kinetics_sym.dsmc.protocols import phases_for
 
-__all__ = ["bench_engine", "bench_loop", "measure_memory", "main"]
+__all__ = ["bench_case", "loop_rate", "measure_memory", "main"]
 
 
 def _scene(dims, beta, record, n, cpp, every=0.5):
@@ -30,78 +35,91 @@ def _scene(dims, beta, record, n, cpp, every=0.5):
                         "observables": {"record": list(record), "every": every}})
 
 
-def bench_engine(dims, beta, record=("T",), n=100000, cpp=4.0, reps=3, every=0.5) -> float:
-    """Median accepted collisions per second of a full engine run (records and rescaling)."""
-    rates = []
+def loop_rate(br: Branch, steps: int = 2) -> float:
+    """Accepted collisions/s of the per-pair loop on a copy of the branch's state.
+
+    Steps have the engine's size (the default collision probability and the measured
+    acceptance ratio); the loop pays no records, rescaling or checkpoints.
+    """
+    sc, st = br.scene, br.state
+    state = ParticleState(st.v.copy(), None if st.w is None else st.w.copy())
+    model = CollisionModel(sc.d_t, sc.d_r, sc.alpha, sc.beta, sc.kappa)
+    rng = np.random.default_rng(12345)
+    m = int(math.ceil(0.5 * sc.collision_prob * sc.N / (br.n_acc_total / br.n_cand)))
+    t0 = time.perf_counter()
+    acc = sum(collide_pairs_loop(model, state, rng, m)[0] for _ in range(steps))
+    return acc / (time.perf_counter() - t0)
+
+
+def bench_case(dims, beta, record, n=100000, cpp=4.0, reps=5, every=0.5, loop=False) -> dict:
+    """Median engine rate (full run with records and rescaling) and, optionally, loop ratio."""
+    rates, ratios, loops, loads, accr, viol = [], [], [], [], [], 0
     for r in range(reps):
         sc = _scene(dims, beta, record, n, cpp, every)
         br = Branch(sc, np.random.default_rng(r), phases_for(sc))
+        loads.append(os.getloadavg()[0])
         t0 = time.perf_counter()
         br.run()
-        rates.append(br.n_acc_total / (time.perf_counter() - t0))
-    return statistics.median(rates)
+        rate = br.n_acc_total / (time.perf_counter() - t0)
+        rates.append(rate)
+        accr.append(br.n_acc_total / br.n_cand)
+        viol += br.violations
+        if loop:
+            lp = loop_rate(br)
+            loops.append(lp)
+            ratios.append(rate / lp)
+        loads.append(os.getloadavg()[0])
+    out = {"rate": statistics.median(rates), "min": min(rates), "max": max(rates),
+           "load": statistics.median(loads), "acc": statistics.median(accr), "viol": viol}
+    if loop:
+        out.update(loop=statistics.median(loops), ratio=statistics.median(ratios))
+    return out
 
 
-def bench_loop(dims, beta, n=100000, steps=3, reps=3) -> float:
-    """Median accepted collisions per second of the plain per-pair Python loop (same algorithm)."""
-    d_t, d_r = (2, 1) if dims == "HD" else (3, 3)
-    rates = []
-    for r in range(reps):
-        rng = np.random.default_rng(r)
-        v = rng.standard_normal((d_t, n))
-        w = None if beta == -1 else rng.standard_normal((d_r, n))
-        st = ParticleState(v, w)
-        model = CollisionModel(d_t, d_r, 0.9, beta, 0.4)
-        m = int(0.5 * 0.02 * n / 0.11)
-        t0 = time.perf_counter()
-        acc = sum(collide_pairs_loop(model, st, rng, m)[0] for _ in range(steps))
-        rates.append(acc / (time.perf_counter() - t0))
-    return statistics.median(rates)
-
-
-def measure_memory(dims, beta, record, n=100000) -> float:
-    """Peak traced bytes per particle of a short run (state + step + record temporaries)."""
+def measure_memory(dims, beta, record, n=100000) -> tuple[float, float]:
+    """(state bytes per particle, peak traced bytes per particle of a short run)."""
     tracemalloc.start()
     sc = _scene(dims, beta, record, n, 1.0)
     br = Branch(sc, np.random.default_rng(0), phases_for(sc))
     br.run()
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    return peak / n
+    return br.state.nbytes() / n, peak / n
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
     args = ap.parse_args(argv)
-    reps = 2 if args.quick else 5
+    reps = 3 if args.quick else 7
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}, NumPy {np.__version__}, "
-          f"load average {os.getloadavg()[0]:.2f}")
-    print("\n| case (N = 1e5, free cooling, alpha = 0.9) | accepted collisions/s |")
-    print("|---|---|")
-    rows = {}
+          f"load average at start {os.getloadavg()[0]:.2f}")
+    print("\n| case (N = 1e5, free cooling, alpha = 0.9) | accepted collisions/s, median "
+          "(min-max) | per-pair loop | vectorised / loop | acceptance | violations | load |")
+    print("|---|---|---|---|---|---|---|")
     for dims in ("HD", "HS"):
         for beta, lab in ((0.0, "rough"), (-1.0, "smooth")):
             rec = ("T", "theta", "a20") if beta == 0.0 else ("T", "a20")
-            rows[(dims, lab)] = bench_engine(dims, beta, rec, reps=reps)
-            print(f"| {dims} {lab}, records {', '.join(rec)} | {rows[(dims, lab)]:.3g} |")
-        rec = ("T", "theta", "a20", "hist_c", "hist_w", "hist_cw")
-        h = bench_engine(dims, 0.0, rec, reps=reps, every=0.05)
-        h0 = bench_engine(dims, 0.0, ("T", "theta", "a20"), reps=reps, every=0.05)
-        print(f"| {dims} rough, records every 0.05 without / with histograms | "
-              f"{h0:.3g} / {h:.3g} |")
-    print("\n| per-pair Python loop vs vectorised (rough) | loop collisions/s | speed-up |")
+            res = bench_case(dims, beta, rec, reps=reps, loop=beta == 0.0)
+            lp = (f"{res['loop']:.3g} | {res['ratio']:.0f}x" if "loop" in res else "- | -")
+            print(f"| {dims} {lab}, records {', '.join(rec)} | {res['rate']:.3g} "
+                  f"({res['min']:.2g}-{res['max']:.2g}) | {lp} | {res['acc']:.3f} | "
+                  f"{res['viol']} | {res['load']:.1f} |", flush=True)
+        rec = ("T", "theta", "a20")
+        h0 = bench_case(dims, 0.0, rec, reps=reps, every=0.05)
+        h = bench_case(dims, 0.0, rec + ("hist_c", "hist_w", "hist_cw"), reps=reps, every=0.05)
+        print(f"| {dims} rough, records every 0.05 in s, without / with the three histograms | "
+              f"{h0['rate']:.3g} / {h['rate']:.3g} | - | - | - | - | {h['load']:.1f} |",
+              flush=True)
+    print("\n| memory per particle (rough, all scalar observables) | state arrays | peak traced "
+          "(state + step + record temporaries) |")
     print("|---|---|---|")
-    for dims in ("HD", "HS"):
-        lp = bench_loop(dims, 0.0, reps=max(1, reps // 2))
-        print(f"| {dims} | {lp:.3g} | {rows[(dims, 'rough')] / lp:.0f}x |")
-    print("\n| memory (peak traced bytes per particle, rough, all scalar observables) | |")
-    print("|---|---|")
     for dims in ("HD", "HS"):
         rec = ("T", "theta", "spin", "X", "a20", "a02", "a11") + (("a00_1",) if dims == "HS"
                                                                   else ())
-        print(f"| {dims} | {measure_memory(dims, 0.0, rec):.0f} |")
+        state_b, peak_b = measure_memory(dims, 0.0, rec)
+        print(f"| {dims} | {state_b:.0f} B | {peak_b:.0f} B |")
 
 
 if __name__ == "__main__":

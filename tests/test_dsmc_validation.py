@@ -170,11 +170,16 @@ def test_theta_hcs_against_maxwellian_approximation(tmp_path, dims, d_t, d_r, ka
 
 
 def test_step_does_not_bias_hcs_fast(tmp_path):
-    """Collision probability 10% vs 1% per step: theta and a20 agree within errors."""
+    """Collision probability 10% vs 1% per step: theta and a20 agree within errors.
+
+    The errors are SEMs over 4 replicas: a single replica's batch means over a 6-s window
+    (25 records, about 4 records per correlation time) underestimate the error of a20.
+    """
     res = {}
     for p in (0.1, 0.01):
         raw = _scene(alpha=0.9, beta=0.0, run={"collisions_per_particle": 12}, N=20000,
-                     record=("theta", "a20"), every=0.25, steady_from=6, prob=p, seed=3)
+                     record=("theta", "a20"), every=0.25, steady_from=6, prob=p, seed=3,
+                     replicas=4)
         res[p] = _run(tmp_path, f"p{p}", raw)[0]["steady"]
     for k in ("theta", "a20"):
         a, b = res[0.1][k], res[0.01][k]

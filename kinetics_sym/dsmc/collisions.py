@@ -7,20 +7,42 @@ m = sigma = 1 so that I = kappa/4::
     v1,2' = v1,2 -/+ Q/m,     w1,2' = w1,2 - (2/kappa) sigma x Q
     abar  = (1+alpha)/2,      bbar = kappa/(1+kappa) (1+beta)/2,  S12 = (w1+w2)/2
 
-Algorithm (thesis Sec. DSMC, Alg. ``DSMC_main``): per step, M candidate pairs (i, j != i) are drawn
-uniformly together with one uniform u and the angles of a random unit vector sigma. A candidate is
-accepted with probability |v12.sigma|/B, where B = 2 v_max >= |v1| + |v2| >= |v12.sigma| is a
-true upper bound. The test is done in two stages with the *same* u: a cheap pre-filter
-``u B < |v1| + |v2|`` using the stored speeds, then the exact test ``u B < |v12.sigma|`` only for
-survivors, so sigma and the velocity gathers are computed for about a quarter of the candidates.
+Algorithm (thesis Sec. DSMC, Alg. ``DSMC_main``, with the majorant thinned by speed). Per step,
+M candidate events are drawn for *ordered* pairs: a lead i uniform in 0..N-1 and a partner j != i
+uniform, with the step's bound v_m = v_max >= max_k |v_k|. With m_k = min(|v_k|, v_m) an event
+is accepted in two stages:
 
-Batching without bias: candidates are split into *waves*; wave 1 holds every candidate whose two
-particles do not appear in an earlier candidate of the step, the rest is deferred (not dropped) to
-the next wave, and so on. No particle collides twice in one wave (one vectorised batch), and
-candidates that share a particle are processed in their original order, so a step gives exactly
-the result of the sequential per-pair loop :func:`collide_pairs_loop` fed with the same random
-numbers. The per-step collision probability therefore does not bias the collisional dynamics; it
-only sets the splitting step with a thermostat and the bound refresh interval.
+1. lead thinning: u1 v_m < |v_i|, i.e. probability m_i/v_m (about <|v|>/v_max ~ 1/4 survive,
+   and only their partners are ever read);
+2. pair test: u2 (m_i + m_j) < |v12.sigma|, sigma uniform on a half circle/hemisphere.
+
+Summed over the two orderings of a pair the acceptance rate is
+(m_i + m_j)/v_m x |v12.sigma|/(m_i + m_j) = |v12.sigma|/v_m, exactly the rate of the plain
+scheme with the pair bound B = 2 v_m (so the time of a step is unchanged). The bound is true iff
+|v12.sigma| <= m_i + m_j; while every speed is <= v_m this is the triangle inequality. A speed can
+exceed v_m only if a collision of the same step (or of the step a carried candidate was drawn in)
+produced it; v_max is raised after every wave and recomputed exactly on rescaling or driving, and
+a candidate with |v12.sigma| > m_i + m_j is counted as a violation (expected 0, also in the
+heating Pidduck gas).
+
+Random numbers: one call ``rng.random((d_t + 1, M))`` per step. Row 0 gives the lead and u1
+(i = floor(N U0), u1 = N U0 - i, a 36-bit uniform independent of i), row 1 the partner and u2
+(the same split with N - 1 and a skip over i), rows 2.. the angles of sigma (half circle/
+hemisphere: the rule is invariant under sigma -> -sigma, so sin phi = sqrt(1 - cos^2 phi)).
+
+Batching without bias: candidates are processed in *waves*. A candidate is free when its lead
+does not appear in an earlier candidate of the step (as lead or partner) and, if it survives
+stage 1, neither does its partner. Free candidates are evaluated together (no particle collides
+twice in one wave; a stage-1 failure touches nobody); the others are deferred -- not dropped -- to
+the next wave or, without ``flush``, to the head of the next step, keeping their order. A
+deferred candidate is therefore evaluated on exactly the state the sequential per-pair loop
+:func:`collide_pairs_loop` would see, and a step gives the sequential result for the same random
+numbers for every step size.
+
+State layout: one C-contiguous ``(k, N)`` float64 array ``X`` with component rows (v, w)
+(k = d_t for smooth particles, d_t + d_r for rough ones); ``np.take(X, idx, axis=1)`` gathers all
+components of a set of particles into a contiguous block in one call (measured as fast as a
+row gather from an (N, k) array, and the arithmetic then runs on contiguous rows).
 """
 from __future__ import annotations
 
@@ -55,182 +77,306 @@ class CollisionModel:
 
 
 class ParticleState:
-    """Velocities and bookkeeping arrays of one replica (structure of arrays).
+    """Velocities and bookkeeping arrays of one replica.
 
     Attributes
     ----------
-    v : ndarray, shape (d_t, N)
-        Translational velocities (simulation units, scaled by the factor ``scale``).
-    w : ndarray, shape (d_r, N) or None
-        Angular velocities; ``None`` for smooth particles.
+    X : ndarray, shape (k, N), C-contiguous
+        Component rows (v, w): translational velocities in rows 0..d_t-1 and, for rough
+        particles, angular velocities in rows d_t.. (simulation units, scaled by ``scale``);
+        k = d_t (smooth) or d_t + d_r (rough). One ``np.take(X, idx, axis=1)`` gathers every
+        component of a set of particles into a contiguous (k, n) block.
+    v : ndarray view, shape (d_t, N)
+        ``X[:d_t]`` (writable view, no copy).
+    w : ndarray view, shape (d_r, N), or None
+        ``X[d_t:]``; ``None`` for smooth particles (no rotational rows exist).
     speed : ndarray, shape (N,)
-        |v_i|, maintained for colliders only.
+        |v_i|, maintained for colliders.
     stamp : ndarray, shape (N,), int32
-        Scratch for the first-occurrence test of the wave decomposition (never reset).
+        Scratch for the first-occurrence test of the waves (never reset).
     v_max : float
-        Upper bound of max_i |v_i|, raised after every wave, recomputed exactly on rescaling.
+        Upper bound of max_i |v_i|, raised after every wave, recomputed exactly on refresh.
+    pending : tuple or None
+        Candidates deferred to the head of the next step (see :func:`collide_step`).
     """
 
     def __init__(self, v: np.ndarray, w: np.ndarray | None):
-        self.v = np.ascontiguousarray(v, dtype=float)
-        self.w = None if w is None else np.ascontiguousarray(w, dtype=float)
-        self.N = self.v.shape[1]
-        self.speed = np.sqrt(np.einsum("ij,ij->j", self.v, self.v))
+        v = np.asarray(v, dtype=float)
+        self.d_t, self.N = v.shape
+        self.d_r = 0 if w is None else int(np.shape(w)[0])
+        self.X = np.empty((self.d_t + self.d_r, self.N))
+        self.X[:self.d_t] = v
+        if w is not None:
+            self.X[self.d_t:] = w
+        self.speed = np.empty(self.N)
         self.stamp = np.zeros(self.N, dtype=np.int32)
-        self.v_max = float(self.speed.max())
-        self.pending = None  # candidates carried over to the next step (see collide_step)
+        self.pending = None
+        self._scratch = _Scratch()
+        refresh_bound(self)
+
+    @property
+    def v(self) -> np.ndarray:
+        return self.X[:self.d_t]
+
+    @property
+    def w(self) -> np.ndarray | None:
+        return None if self.d_r == 0 else self.X[self.d_t:]
 
     @property
     def bound(self) -> float:
         """Rate bound B = 2 v_max of |v12.sigma| (simulation units)."""
         return 2.0 * self.v_max
 
+    def nbytes(self) -> int:
+        """Bytes held per replica by the state arrays (X, speed, stamp)."""
+        return self.X.nbytes + self.speed.nbytes + self.stamp.nbytes
+
 
 def refresh_bound(state: ParticleState) -> None:
     """Recompute speeds and the exact v_max (O(N); after driving or rescaling)."""
-    np.sqrt(np.einsum("ij,ij->j", state.v, state.v), out=state.speed)
+    v = state.X[:state.d_t]
+    np.sqrt(np.einsum("ij,ij->j", v, v), out=state.speed)
     state.v_max = float(state.speed.max())
 
 
-def draw_candidates(rng: np.random.Generator, n: int, m: int, d_t: int):
-    """Draw m candidate pairs (i, j != i), uniforms u and sigma angles (thesis Alg. DSMC_main)."""
-    i = rng.integers(0, n, m)
-    j = i + rng.integers(1, n, m)
-    j[j >= n] -= n
-    u = rng.random(m)
-    ang = rng.random((d_t - 1, m))
-    return i, j, u, ang
+def draw_candidates(rng: np.random.Generator, n: int, m: int, d_t: int, v_m: float):
+    """Draw m candidate events: lead i, partner j != i, t1 = u1 v_m, u2 and sigma angles.
+
+    One call ``rng.random((d_t + 1, m))``; see the module docstring for the split of a double
+    into an index and an independent uniform. Returns ``(i, j, t1, u2, ang)``.
+    """
+    r = rng.random((d_t + 1, m))
+    x = r[0]
+    x *= n
+    i = x.astype(np.intp)
+    if n & (n - 1) == 0:  # U0 n can round up to n only when n is a power of two
+        np.minimum(i, n - 1, out=i)
+    x -= i
+    x *= v_m
+    y = r[1]
+    y *= n - 1
+    j = y.astype(np.intp)
+    if (n - 1) & (n - 2) == 0:
+        np.minimum(j, n - 2, out=j)
+    y -= j
+    j += j >= i
+    return i, j, x, y, r[2:]
 
 
 def _sigma(ang: np.ndarray, d_t: int) -> np.ndarray:
-    """Unit vectors uniform on the circle (HD) or sphere (HS) from uniforms."""
-    if d_t == 2:
-        phi = (2.0 * math.pi) * ang[0]
-        return np.stack((np.cos(phi), np.sin(phi)))
-    z = 2.0 * ang[0] - 1.0
-    phi = (2.0 * math.pi) * ang[1]
-    r = np.sqrt(1.0 - z * z)
-    return np.stack((r * np.cos(phi), r * np.sin(phi), z))
+    """Unit vectors (d_t, n) uniform on the half circle (HD) or hemisphere (HS), y >= 0.
+
+    The pair test uses |v12.sigma| and the collision rule is invariant under sigma -> -sigma
+    (sigma is flipped so that sigma.v12 > 0), so a half-space of directions samples the same
+    collisions as the full circle/sphere; phi in [0, pi) lets sin(phi) = sqrt(1 - cos^2(phi)).
+    """
+    n = ang.shape[1]
+    sig = np.empty((d_t, n))
+    c, s_ = sig[0], sig[1]
+    np.multiply(ang[d_t - 2], math.pi, out=c)
+    np.cos(c, out=c)
+    np.multiply(c, c, out=s_)
+    np.subtract(1.0, s_, out=s_)
+    np.sqrt(s_, out=s_)
+    if d_t == 3:
+        z = sig[2]
+        np.multiply(ang[0], 2.0, out=z)
+        z -= 1.0
+        r = z * z
+        np.subtract(1.0, r, out=r)
+        np.sqrt(r, out=r)
+        sig[:2] *= r
+    return sig
 
 
-def _sqnorm(a: np.ndarray) -> np.ndarray:
-    out = a[0] * a[0]
-    for x in range(1, a.shape[0]):
-        out += a[x] * a[x]
-    return out
+def _collide_block(model: CollisionModel, xi: np.ndarray, xj: np.ndarray, sig: np.ndarray,
+                   vn: np.ndarray) -> None:
+    """Apply the IRHS rule in place to gathered component blocks ``xi``, ``xj`` (k, n).
 
-
-def _collide(model: CollisionModel, state: ParticleState, ii, jj, sig, vn, v1, v2):
-    """Apply the IRHS rule to accepted pairs (disjoint particles); returns new speeds."""
+    Pairs must be disjoint. ``vn`` = sigma.v12 (any sign); sigma (d_t, n) is flipped in place
+    where vn < 0 so that sigma.v12 > 0.
+    """
+    d_t = model.d_t
     a, b = model.abar, model.bbar
     neg = vn < 0.0
-    sig[:, neg] *= -1.0
-    vn = np.abs(vn)
-    v12 = v1 - v2
+    np.negative(sig, out=sig, where=neg)
+    avn = np.abs(vn)
+    v1, v2 = xi[:d_t], xj[:d_t]
     if model.smooth:
-        q = (a * vn) * sig
+        avn *= a
+        q = sig * avn
     else:
-        w = state.w
-        w1, w2 = np.take(w, ii, axis=1), np.take(w, jj, axis=1)
-        s12 = 0.5 * (w1 + w2)
-        if model.d_t == 2:
-            sxs = np.stack((sig[1] * s12[0], -sig[0] * s12[0]))
+        g = v1 - v2
+        w1, w2 = xi[d_t:], xj[d_t:]
+        s12 = w1 + w2
+        s12 *= 0.5
+        # q = (a - b) |vn| sigma + b (v12 - sigma x S12)
+        if d_t == 2:
+            s = s12[0]
+            g[0] -= sig[1] * s
+            g[1] += sig[0] * s
         else:
-            sxs = np.stack((sig[1] * s12[2] - sig[2] * s12[1],
-                            sig[2] * s12[0] - sig[0] * s12[2],
-                            sig[0] * s12[1] - sig[1] * s12[0]))
-        q = (a * vn) * sig + b * (v12 - vn * sig - sxs)
+            g[0] -= sig[1] * s12[2] - sig[2] * s12[1]
+            g[1] -= sig[2] * s12[0] - sig[0] * s12[2]
+            g[2] -= sig[0] * s12[1] - sig[1] * s12[0]
+        g *= b
+        avn *= a - b
+        q = sig * avn
+        q += g
         k = model.spin_factor
-        if model.d_t == 2:
-            sxq = (sig[0] * q[1] - sig[1] * q[0])[None, :]
+        if d_t == 2:
+            sxq = sig[0] * q[1]
+            sxq -= sig[1] * q[0]
+            sxq *= k
+            w1[0] -= sxq
+            w2[0] -= sxq
         else:
-            sxq = np.stack((sig[1] * q[2] - sig[2] * q[1],
-                            sig[2] * q[0] - sig[0] * q[2],
-                            sig[0] * q[1] - sig[1] * q[0]))
-        w1 -= k * sxq
-        w2 -= k * sxq
-        for x in range(w.shape[0]):
-            w[x][ii] = w1[x]
-            w[x][jj] = w2[x]
+            sxq = np.empty_like(q)
+            np.multiply(sig[1], q[2], out=sxq[0])
+            sxq[0] -= sig[2] * q[1]
+            np.multiply(sig[2], q[0], out=sxq[1])
+            sxq[1] -= sig[0] * q[2]
+            np.multiply(sig[0], q[1], out=sxq[2])
+            sxq[2] -= sig[1] * q[0]
+            sxq *= k
+            w1 -= sxq
+            w2 -= sxq
     v1 -= q
     v2 += q
-    v = state.v
-    for x in range(model.d_t):
-        v[x][ii] = v1[x]
-        v[x][jj] = v2[x]
-    s1 = np.sqrt(_sqnorm(v1))
-    s2 = np.sqrt(_sqnorm(v2))
+
+
+def _scatter(state: ParticleState, idx: np.ndarray, block: np.ndarray) -> None:
+    X = state.X
+    for c in range(X.shape[0]):
+        X[c][idx] = block[c]
+
+
+def _speeds(block: np.ndarray, d_t: int) -> np.ndarray:
+    v = block[:d_t]
+    return np.sqrt(np.einsum("ij,ij->j", v, v))
+
+
+def _collide(model: CollisionModel, state: ParticleState, ii, jj, sig, vn, v1=None, v2=None):
+    """Apply the rule to pairs (ii, jj) with sigma (d_t, n) and sigma.v12 = vn (tests)."""
+    xi = np.take(state.X, ii, axis=1)
+    xj = np.take(state.X, jj, axis=1)
+    _collide_block(model, xi, xj, np.array(sig, dtype=float), np.asarray(vn, dtype=float))
+    _scatter(state, ii, xi)
+    _scatter(state, jj, xj)
+    s1, s2 = _speeds(xi, model.d_t), _speeds(xj, model.d_t)
     state.speed[ii] = s1
     state.speed[jj] = s2
     return s1, s2
 
 
+class _Scratch:
+    """Reusable index arrays of the wave test (grown on demand)."""
+
+    def __init__(self):
+        self.cap = 0
+
+    def ensure(self, n: int) -> None:
+        if n > self.cap:
+            self.cap = max(n, 2 * self.cap)
+            self.rev = np.arange(2 * self.cap - 1, -1, -1, dtype=np.int32)
+            self.even = np.arange(0, 2 * self.cap, 2, dtype=np.int32)
+            self.flat = np.empty(2 * self.cap, dtype=np.intp)
+
+
 def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Generator,
                  m: int, flush: bool = True) -> tuple[int, int]:
-    """Run one step of m new candidate pairs; returns (accepted collisions, bound violations).
+    """Run one step of m new candidate events; returns (accepted collisions, bound violations).
 
-    The bound B = 2 v_max is fixed for the candidates drawn in this step (the step then lasts
-    M/(N Omega B/4) in time); a candidate with |v1| + |v2| > B counts as a violation (its
-    acceptance probability would exceed one). v_max is raised after each wave with the new
-    speeds of the colliders.
-
-    Candidates that conflict with an earlier candidate are deferred to the next wave. With
-    ``flush=False`` only one wave is run and the deferred candidates are carried over to the
-    front of the next call (they keep their own ``u B``), which preserves the sequential order and
-    saves the fixed cost of the small trailing waves; call with ``flush=True`` before the
-    velocities are touched by anything else (driving, rescaling, observables).
+    The bound v_m = v_max is fixed for the events drawn in this step (the step lasts
+    M/(N Omega B/4) in time with B = 2 v_m). Deferred candidates are evaluated in further waves;
+    with ``flush=False`` only one wave is run and the deferred candidates are carried over to the
+    head of the next call (with their own bound), which preserves the sequential order and saves
+    the fixed cost of the small trailing waves. Call with ``flush=True`` (``m = 0`` is allowed)
+    before the velocities are touched by anything else (driving, rescaling, observables).
     """
-    d_t = model.d_t
-    i, j, u, ang = draw_candidates(rng, state.N, m, d_t)
-    bnd = np.full(m, state.bound)
-    ub = u * bnd
+    d_t, n_p = model.d_t, state.N
+    vm = state.v_max
+    i, j, t1, u2, ang = draw_candidates(rng, n_p, m, d_t, vm)
+    bnd = None  # per-candidate bounds, only when carried-over candidates are present
     if state.pending is not None:
-        pi, pj, pub, pbnd, pang = state.pending
-        i, j = np.concatenate((pi, i)), np.concatenate((pj, j))
-        ub, bnd = np.concatenate((pub, ub)), np.concatenate((pbnd, bnd))
-        ang = np.concatenate((pang, ang), axis=1)
+        pi, pj, pt1, pu2, pang, pbnd = state.pending
         state.pending = None
+        i, j = np.concatenate((pi, i)), np.concatenate((pj, j))
+        t1, u2 = np.concatenate((pt1, t1)), np.concatenate((pu2, u2))
+        ang = np.concatenate((pang, ang), axis=1)
+        bnd = np.concatenate((pbnd, np.full(m, vm)))
+    scr = state._scratch
     accepted = violations = 0
-    stamp, speed = state.stamp, state.speed
+    stamp, speed, X = state.stamp, state.speed, state.X
+    V, W, rough = X[:d_t], X[d_t:], X.shape[0] > d_t
+    bmin = vm if bnd is None else float(bnd.min())
     while i.size:
         n = i.size
-        # first-occurrence test: candidate k is free if neither particle appears earlier
-        flat = np.empty(2 * n, dtype=np.intp)
+        scr.ensure(n)
+        # first-occurrence test over lead and partner slots (slot 2c: lead, 2c+1: partner)
+        flat = scr.flat[:2 * n]
         flat[0::2] = i
         flat[1::2] = j
-        pos = np.arange(2 * n - 1, -1, -1, dtype=np.int32)
-        stamp[flat[::-1]] = pos  # the last write (smallest position) wins
-        k2 = pos[-1::-2]
-        free = (stamp[i] == k2) & (stamp[j] == k2 + 1)
-        if free.all():
-            ii, jj, ubw, bw, angw = i, j, ub, bnd, ang
-            i = i[:0]
-        else:
-            busy = ~free
-            ii, jj, ubw, bw, angw = i[free], j[free], ub[free], bnd[free], ang[:, free]
-            i, j, ub, bnd, ang = i[busy], j[busy], ub[busy], bnd[busy], ang[:, busy]
-        ssum = speed[ii] + speed[jj]
-        violations += int(np.count_nonzero(ssum > bw))
-        keep = np.flatnonzero(ubw < ssum)
-        if keep.size:
-            ik, jk = ii[keep], jj[keep]
-            sig = _sigma(angw[:, keep], d_t)
-            v1 = np.take(state.v, ik, axis=1)
-            v2 = np.take(state.v, jk, axis=1)
-            v12 = v1 - v2
-            vn = sig[0] * v12[0]
-            for x in range(1, d_t):
-                vn += sig[x] * v12[x]
-            acc = np.flatnonzero(ubw[keep] < np.abs(vn))
+        stamp[flat[::-1]] = scr.rev[2 * (scr.cap - n):]  # last write = smallest slot wins
+        even = scr.even[:n]
+        lead_free = stamp[i] == even
+        si = speed[i]
+        # a speed can exceed a candidate's bound only once v_max has risen above it; counted
+        # once per candidate, when it is evaluated (its lead is free)
+        check = state.v_max > bmin
+        pas = t1 < si
+        pas &= lead_free
+        act = np.flatnonzero(pas)
+        ja = j[act]
+        part_free = stamp[ja] == even[act] + 1
+        defer = ~lead_free
+        if not part_free.all():
+            defer[act[~part_free]] = True
+            act, ja = act[part_free], ja[part_free]
+        if act.size:
+            ia = i[act]
+            sj = speed[ja]
+            sia = si[act]
+            if check:  # some speed may exceed its bound: use min(|v|, bound), see docstring
+                ba = vm if bnd is None else bnd[act]
+                np.minimum(sj, ba, out=sj)
+                np.minimum(sia, ba, out=sia)
+            vi = np.take(V, ia, axis=1)
+            vj = np.take(V, ja, axis=1)
+            sig = _sigma(ang[:, act], d_t)
+            g = vi - vj
+            g *= sig
+            vn = g.sum(axis=0)
+            sj += sia
+            avn = np.abs(vn)
+            if check:
+                violations += int(np.count_nonzero(avn > sj))
+            sj *= u2[act]
+            acc = np.flatnonzero(sj < avn)
             if acc.size:
-                s1, s2 = _collide(model, state, ik[acc], jk[acc], sig[:, acc], vn[acc],
-                                  v1[:, acc], v2[:, acc])
+                ia, ja = ia[acc], ja[acc]
+                if rough:  # angular velocities are gathered for accepted pairs only
+                    xi = np.concatenate((vi[:, acc], np.take(W, ia, axis=1)))
+                    xj = np.concatenate((vj[:, acc], np.take(W, ja, axis=1)))
+                else:
+                    xi, xj = vi[:, acc], vj[:, acc]
+                _collide_block(model, xi, xj, sig[:, acc], vn[acc])
+                _scatter(state, ia, xi)
+                _scatter(state, ja, xj)
+                s1, s2 = _speeds(xi, d_t), _speeds(xj, d_t)
+                speed[ia] = s1
+                speed[ja] = s2
                 accepted += acc.size
-                vm = max(float(s1.max()), float(s2.max()))
-                if vm > state.v_max:
-                    state.v_max = vm
-        if not flush and 0 < i.size <= m // 4:
-            state.pending = (i, j, ub, bnd, ang)
+                top = max(float(s1.max()), float(s2.max()))
+                if top > state.v_max:
+                    state.v_max = top
+        if not defer.any():
+            break
+        d = np.flatnonzero(defer)
+        i, j, t1, u2, ang = i[d], j[d], t1[d], u2[d], ang[:, d]
+        bnd = np.full(d.size, vm) if bnd is None else bnd[d]
+        if not flush and i.size <= max(m, 1) // 4:
+            state.pending = (i, j, t1, u2, ang, bnd)
             break
     return accepted, violations
 
@@ -239,43 +385,47 @@ def collide_pairs_loop(model: CollisionModel, state: ParticleState, rng: np.rand
                        m: int) -> tuple[int, int]:
     """Reference: the same step as :func:`collide_step` as a plain per-pair Python loop.
 
-    Consumes the same random numbers in the same order, processes candidates sequentially and
-    gives the same result up to round-off; used by the tests and the speed-up benchmark.
+    Consumes the same random numbers (:func:`draw_candidates`), processes candidates
+    sequentially and gives the same result up to round-off; used by the tests and as the
+    baseline of the speed-up benchmark.
     """
     d_t = model.d_t
-    i, j, u, ang = draw_candidates(rng, state.N, m, d_t)
-    bound = state.bound
+    vm = state.v_max
+    i, j, t1, u2, ang = draw_candidates(rng, state.N, m, d_t, vm)
     a, b, k = model.abar, model.bbar, model.spin_factor
-    v, w, speed = state.v, state.w, state.speed
+    X, speed = state.X, state.speed
+    rough = not model.smooth
     accepted = violations = 0
     vmax = state.v_max
     for c in range(m):
         p, q_ = int(i[c]), int(j[c])
-        ubc = u[c] * bound
-        ssum = speed[p] + speed[q_]
-        if ssum > bound:
-            violations += 1
-        if not ubc < ssum:
+        sp = speed[p]
+        if not t1[c] < sp:
             continue
+        mp, mq = min(sp, vm), min(speed[q_], vm)
+        cp = math.cos(math.pi * ang[d_t - 2, c])  # half circle / hemisphere, see _sigma
+        sp_ = math.sqrt(1.0 - cp * cp)
         if d_t == 2:
-            phi = 2.0 * math.pi * ang[0, c]
-            sg = [math.cos(phi), math.sin(phi)]
+            sg = [cp, sp_]
         else:
             z = 2.0 * ang[0, c] - 1.0
-            phi = 2.0 * math.pi * ang[1, c]
             r = math.sqrt(1.0 - z * z)
-            sg = [r * math.cos(phi), r * math.sin(phi), z]
-        v12 = [v[x, p] - v[x, q_] for x in range(d_t)]
+            sg = [r * cp, r * sp_, z]
+        xp, xq = X[:, p], X[:, q_]
+        v12 = [xp[x] - xq[x] for x in range(d_t)]
         vn = sum(sg[x] * v12[x] for x in range(d_t))
-        if not ubc < abs(vn):
+        if abs(vn) > mp + mq:
+            violations += 1
+        if not u2[c] * (mp + mq) < abs(vn):
             continue
         if vn < 0:
             sg = [-s for s in sg]
             vn = -vn
-        if model.smooth:
+        if not rough:
             qv = [a * vn * sg[x] for x in range(d_t)]
         else:
-            s12 = [0.5 * (w[x, p] + w[x, q_]) for x in range(w.shape[0])]
+            nr = X.shape[0] - d_t
+            s12 = [0.5 * (xp[d_t + x] + xq[d_t + x]) for x in range(nr)]
             if d_t == 2:
                 sxs = [sg[1] * s12[0], -sg[0] * s12[0]]
             else:
@@ -287,14 +437,14 @@ def collide_pairs_loop(model: CollisionModel, state: ParticleState, rng: np.rand
             else:
                 sxq = [sg[1] * qv[2] - sg[2] * qv[1], sg[2] * qv[0] - sg[0] * qv[2],
                        sg[0] * qv[1] - sg[1] * qv[0]]
-            for x in range(len(sxq)):
-                w[x, p] -= k * sxq[x]
-                w[x, q_] -= k * sxq[x]
+            for x in range(nr):
+                xp[d_t + x] -= k * sxq[x]
+                xq[d_t + x] -= k * sxq[x]
         for x in range(d_t):
-            v[x, p] -= qv[x]
-            v[x, q_] += qv[x]
-        speed[p] = math.sqrt(sum(v[x, p] ** 2 for x in range(d_t)))
-        speed[q_] = math.sqrt(sum(v[x, q_] ** 2 for x in range(d_t)))
+            xp[x] -= qv[x]
+            xq[x] += qv[x]
+        speed[p] = math.sqrt(sum(xp[x] ** 2 for x in range(d_t)))
+        speed[q_] = math.sqrt(sum(xq[x] ** 2 for x in range(d_t)))
         vmax = max(vmax, speed[p], speed[q_])
         accepted += 1
     state.v_max = vmax

@@ -183,9 +183,7 @@ class Branch:
             e += 0.25 * sc.kappa * float(np.einsum("ij,ij->", st.w, st.w)) / st.N
             dof += sc.d_r
         f = math.sqrt(dof / e)  # total T -> 1
-        st.v *= f
-        if st.w is not None:
-            st.w *= f
+        st.X *= f  # rows (v, w)
         self.log_scale += math.log(f)
         refresh_bound(st)
         self.s_rescaled = self.s
