@@ -19,18 +19,35 @@ MANIFOLD = {"HD": {d_t: 2, d_r: 1}, "HS": {d_t: 3, d_r: 3}}
 @pytest.mark.parametrize("pq", [(2, 0), (0, 2), (4, 0), (2, 2), (0, 4), (6, 0)])
 def test_general_route_equals_explicit_coordinates(dims, pq):
     general = collisional_moment(*pq, 0, "general").subs(MANIFOLD[dims])
-    assert_sym_equal(general, collisional_moment(*pq, 0, dims), points=3)
+    explicit = collisional_moment(*pq, 0, f"{dims}-explicit")
+    assert_sym_equal(general, explicit, points=3)
+    assert_sym_equal(collisional_moment(*pq, 0, dims), explicit, points=2)
+
+
+@pytest.mark.parametrize("pqr", [(0, 0, 2), (2, 0, 2), (0, 2, 2), (2, 2, 2), (2, 0, 1)])
+def test_spin_correlation_moments_sphere_routes(pqr):
+    """(c.w)^r moments: planar-cross-product reduction vs explicit 3D cross products."""
+    psi = c_sq ** (pqr[0] // 2) * w_sq ** (pqr[1] // 2) * c_dot_w ** pqr[2]
+    explicit = collisional_integral(psi, "HS-explicit")
+    assert_sym_equal(collisional_integral(psi, "HS"), explicit, points=2)
+    if pqr[2] % 2:   # parity: a pseudoscalar moment vanishes
+        assert explicit == 0 and collisional_moment(*pqr, "HS") == 0
 
 
 @pytest.mark.parametrize("dims", ["HD", "HS"])
 def test_routes_agree_with_sonine_weights_and_mean_spin(dims):
     weight = 1 + sp.Rational(1, 3) * c_sq**2 - w_sq
+    explicit = f"{dims}-explicit"
     for psi in (c_sq, w_sq, c_sq * w_sq):
         g = collisional_integral(psi, "general", weight1=weight).subs(MANIFOLD[dims])
-        assert_sym_equal(g, collisional_integral(psi, dims, weight1=weight), points=2)
+        assert_sym_equal(g, collisional_integral(psi, explicit, weight1=weight), points=2)
     for psi in (c_sq, w_sq):
         g = collisional_integral(psi, "general", mean_spin=True).subs(MANIFOLD[dims])
-        assert_sym_equal(g, collisional_integral(psi, dims, mean_spin=True), points=2)
+        assert_sym_equal(g, collisional_integral(psi, explicit, mean_spin=True), points=2)
+    if dims == "HS":
+        w_cw = 1 + 3 * c_dot_w**2 - c_sq * w_sq
+        assert_sym_equal(collisional_integral(c_sq, "HS", weight2=w_cw),
+                         collisional_integral(c_sq, explicit, weight2=w_cw), points=2)
 
 
 def test_smooth_cooling_rate_any_dimension():
@@ -96,8 +113,10 @@ def _thesis_table(dt, dr, spin=X):
 def test_energy_production_rates_table(dims, dt, dr):
     derived = production_rates_ma(dims)
     general = production_rates_ma("general")
+    explicit = production_rates_ma(f"{dims}-explicit")
     for name, oracle in _thesis_table(dt, dr, spin=theta * X).items():
         assert_sym_equal(derived[name], oracle)
+        assert_sym_equal(explicit[name], oracle)
         assert_sym_equal(general[name].subs(MANIFOLD[dims]), oracle)
     printed = _thesis_table(dt, dr)
     for name in ("xi_t", "zeta"):   # the printed mean-spin term disagrees unless theta = 1

@@ -33,13 +33,13 @@ from sympy.polys.domains import QQ
 from kinetics_sym.cache import disk_cached
 from kinetics_sym.derive.collision_rules import cross, dot
 from kinetics_sym.derive.gaussian import (IsotropicWick, full_line_moment, half_line_moment,
-                                          poly_mul)
+                                          poly_add, poly_scale)
 from kinetics_sym.symbols import (K_dt, X, alpha_bar, beta_bar, c_dot_w, c_sq, d_r, d_t, kappa,
                                   theta, w_sq)
 
 __all__ = ["ROUTES", "collisional_integral", "collisional_moment", "mean_spin_integral"]
 
-ROUTES = ("general", "HD", "HS")
+ROUTES = ("general", "HD", "HS", "HD-explicit", "HS-explicit")
 _PARAMS = ("ab", "bb", "s", "t", "rho", "lam")
 _HALF = Fraction(1, 2)
 
@@ -60,21 +60,29 @@ def _lam_weight(k2: int):
 
 # --------------------------------------------------------------------------- general route
 class _GeneralSpace:
-    """Ring and variables of the general-(d_t, d_r) route."""
+    """Ring and variables of the general-(d_t, d_r) route.
 
-    def __init__(self, mean_spin: bool):
-        self.mean_spin = mean_spin
-        tvars = ["gT", "GT", "U1", "U2"] + (["Z"] if mean_spin else [])
-        uvars = ["u1", "u2"] + (["z"] if mean_spin else [])
+    With ``hs=True`` the same decomposition is specialised to spheres (d_t - 1 = 2 transverse
+    directions, one uncoupled spin component along sigma), which also gives c.w: its transverse
+    part is the planar cross product eps(c_perp, sigma x w), and products of two such cross
+    products reduce to scalar products, eps(a,b) eps(c,d) = (a.c)(b.d) - (a.d)(b.c).
+    """
+
+    def __init__(self, mean_spin: bool, hs: bool = False):
+        self.mean_spin, self.hs = mean_spin, hs
         tvar = [1, Fraction(1, 4), _HALF, _HALF] + ([_HALF] if mean_spin else [])
         self.wick_t = IsotropicWick(tvar)
+        n_vec = len(tvar)
+        self.eps_pairs = [(a, b) for a in range(n_vec) for b in range(a + 1, n_vec)] if hs else []
+        uvars = ["u1", "u2"] + (["z"] if mean_spin else [])
         self.wick_u = IsotropicWick([_HALF] * len(uvars))
-        self.tnames, self.unames = tvars, uvars
-        names = (["g1", "G1"] + [f"T_{a}_{b}" for a, b in self.wick_t.pairs]
-                 + [f"U_{a}_{b}" for a, b in self.wick_u.pairs] + list(_PARAMS))
+        upart = uvars if hs else [f"U_{a}_{b}" for a, b in self.wick_u.pairs]
+        names = (["g1", "G1"] + [f"T_{a}_{b}" for a, b in self.wick_t.pairs] + upart
+                 + [f"E_{a}_{b}" for a, b in self.eps_pairs] + list(_PARAMS))
         self.ring, *gens = ring(",".join(names), QQ)
         self.gens = dict(zip(names, gens))
-        self.n_t, self.n_u = len(self.wick_t.pairs), len(self.wick_u.pairs)
+        self.uvars = uvars
+        self.n_t, self.n_u, self.n_e = len(self.wick_t.pairs), len(upart), len(self.eps_pairs)
 
     def tdot(self, x: dict, y: dict):
         """Scalar product of transverse vectors given as {index: ring coefficient}."""
@@ -85,17 +93,34 @@ class _GeneralSpace:
                 out += ca * cb * self.gens[f"T_{i}_{j}"]
         return out
 
+    def teps(self, x: dict, y: dict):
+        """Planar cross product eps(x, y) of transverse vectors (spheres only)."""
+        out = self.ring.zero
+        for a, ca in x.items():
+            for b, cb in y.items():
+                if a != b:
+                    sign = 1 if a < b else -1
+                    out += sign * ca * cb * self.gens[f"E_{min(a, b)}_{max(a, b)}"]
+        return out
+
     def udot(self, x: dict, y: dict):
         out = self.ring.zero
         for a, ca in x.items():
             for b, cb in y.items():
-                i, j = min(a, b), max(a, b)
-                out += ca * cb * self.gens[f"U_{i}_{j}"]
+                if self.hs:
+                    out += ca * cb * self.gens[self.uvars[a]] * self.gens[self.uvars[b]]
+                else:
+                    i, j = min(a, b), max(a, b)
+                    out += ca * cb * self.gens[f"U_{i}_{j}"]
         return out
+
+    def ulin(self, x: dict):
+        """The single uncoupled component of a spin vector (spheres only)."""
+        return sum((c * self.gens[self.uvars[a]] for a, c in x.items()), self.ring.zero)
 
 
 def _general_state(space: _GeneralSpace):
-    """Pre- and post-collisional (c^2, w^2) of particles 1 and 2 in the general route."""
+    """Pre- and post-collisional (c^2, w^2[, c.w]) of particles 1 and 2 in the general route."""
     g = space.gens
     one = space.ring.one
     ab, bb, s, t, rho, lam = (g[p] for p in _PARAMS)
@@ -121,10 +146,15 @@ def _general_state(space: _GeneralSpace):
     c2pt = _lin(c2t, qt, 1)
     w1pt = _lin(w1t, qt, t)
     w2pt = _lin(w2t, qt, t)
-    pre = [(c1l**2 + space.tdot(c1t, c1t), space.tdot(w1t, w1t) + space.udot(w1u, w1u)),
-           (c2l**2 + space.tdot(c2t, c2t), space.tdot(w2t, w2t) + space.udot(w2u, w2u))]
-    post = [(c1pl**2 + space.tdot(c1pt, c1pt), space.tdot(w1pt, w1pt) + space.udot(w1u, w1u)),
-            (c2pl**2 + space.tdot(c2pt, c2pt), space.tdot(w2pt, w2pt) + space.udot(w2u, w2u))]
+
+    def state(cl, ct, wt, wu):
+        out = (cl**2 + space.tdot(ct, ct), space.tdot(wt, wt) + space.udot(wu, wu))
+        if space.hs:
+            out += (cl * space.ulin(wu) + space.teps(ct, wt),)
+        return out
+
+    pre = [state(c1l, c1t, w1t, w1u), state(c2l, c2t, w2t, w2u)]
+    post = [state(c1pl, c1pt, w1pt, w1u), state(c2pl, c2pt, w2pt, w2u)]
     w0 = {4: lam} if space.mean_spin else {}
     w0u = {2: lam} if space.mean_spin else {}
     spin = (space.tdot(w1t, w0) + space.udot(w1u, w0u),
@@ -139,9 +169,35 @@ def _lin(x: dict, y: dict, c):
     return out
 
 
+@lru_cache(maxsize=None)
+def _eps_reduction(eps_mono: tuple, eps_pairs: tuple, wick_pairs: tuple) -> tuple:
+    """Replace a product of planar cross products by scalar products.
+
+    Returns ((delta exponents over ``wick_pairs``, coefficient), ...); an odd number of cross
+    products averages to zero (parity).
+    """
+    factors = [eps_pairs[i] for i, e in enumerate(eps_mono) for _ in range(e)]
+    if len(factors) % 2:
+        return ()
+    index = {p: i for i, p in enumerate(wick_pairs)}
+    terms = {(0,) * len(wick_pairs): 1}
+    for (a, b), (c, d) in zip(factors[0::2], factors[1::2]):
+        new: dict = defaultdict(int)
+        for mono, coeff in terms.items():
+            for (x, y), (u, v), sign in (((a, c), (b, d), 1), ((a, d), (b, c), -1)):
+                m = list(mono)
+                m[index[(min(x, y), max(x, y))]] += 1
+                m[index[(min(u, v), max(u, v))]] += 1
+                new[tuple(m)] += sign * coeff
+        terms = {k: v for k, v in new.items() if v}
+    return tuple(terms.items())
+
+
 def _general_expectation(space: _GeneralSpace, element):
     """Omega_{d_t} E[Theta(g1) ...] of a ring element, as a SymPy expression."""
-    nt, nu = space.n_t, space.n_u
+    nt, nu, ne = space.n_t, space.n_u, space.n_e
+    pairs = tuple(space.wick_t.pairs)
+    eps_pairs = tuple(space.eps_pairs)
     acc: dict = defaultdict(dict)
     for mono, coeff in element.terms():
         a, b = mono[0], mono[1]
@@ -150,17 +206,34 @@ def _general_expectation(space: _GeneralSpace, element):
         half, has_rt = half_line_moment(a)
         scalar = (Fraction(int(coeff.numerator), int(coeff.denominator)) * half
                   * full_line_moment(b, Fraction(1, 4)))
+        umono = mono[2 + nt:2 + nt + nu]
+        if space.hs:
+            for e in umono:
+                scalar *= full_line_moment(e, _HALF)
+            pu = (Fraction(1),)
+        else:
+            pu = space.wick_u.moment(umono)
         if not scalar:
             continue
-        pt = space.wick_t.moment(mono[2:2 + nt])
-        pu = space.wick_u.moment(mono[2 + nt:2 + nt + nu])
-        key = (mono[2 + nt + nu:], has_rt)
+        tmono = mono[2:2 + nt]
+        emono = mono[2 + nt + nu:2 + nt + nu + ne]
+        if any(emono):
+            pt: tuple = (Fraction(0),)
+            for delta, c in _eps_reduction(emono, eps_pairs, pairs):
+                shifted = tuple(x + y for x, y in zip(tmono, delta))
+                pt = poly_add(pt, poly_scale(space.wick_t.moment(shifted), c))
+        else:
+            pt = space.wick_t.moment(tmono)
+        key = (mono[2 + nt + nu + ne:], has_rt)
         bucket = acc[key]
         for i, x in enumerate(pt):
             for j, y in enumerate(pu):
                 if x and y:
                     bucket[(i, j)] = bucket.get((i, j), 0) + scalar * x * y
-    n_t, n_u = d_t - 1, d_r - d_t + 1
+    if space.hs:
+        n_t, n_u, dt_val, dr_val = 2, 1, sp.Integer(3), sp.Integer(3)
+    else:
+        n_t, n_u, dt_val, dr_val = d_t - 1, d_r - d_t + 1, d_t, d_r
     vals = _param_values(space.mean_spin)
     rt = 1 / sp.sqrt(2 * sp.pi)
     terms = []
@@ -168,10 +241,10 @@ def _general_expectation(space: _GeneralSpace, element):
         poly_n = sp.Add(*[sp.Rational(c.numerator, c.denominator) * n_t**i * n_u**j
                           for (i, j), c in bucket.items() if c])
         factor = sp.Mul(*[vals[p] ** e for p, e in zip(_PARAMS[:-1], pmono[:-1])])
-        factor *= _lam_weight(pmono[-1])
+        factor *= _lam_weight(pmono[-1]).subs(d_r, dr_val)
         terms.append(poly_n * factor * (rt if has_rt else 1))
     total = sp.Add(*terms)
-    omega = 2 * sp.pi ** (d_t / 2) / sp.gamma(d_t / 2)
+    omega = 2 * sp.pi ** (dt_val / 2) / sp.gamma(dt_val / 2)
     return omega * total
 
 
@@ -263,11 +336,14 @@ def _explicit_expectation(space: _ExplicitSpace, element):
 # --------------------------------------------------------------------------- shared driver
 @lru_cache(maxsize=None)
 def _space(route: str, mean_spin: bool):
-    if route == "general":
-        space = _GeneralSpace(mean_spin)
-        return space, _general_state(space), _general_expectation
-    space = _ExplicitSpace(route, mean_spin)
-    return space, _explicit_state(space), _explicit_expectation
+    if route.endswith("-explicit"):
+        space = _ExplicitSpace(route.split("-")[0], mean_spin)
+        return space, _explicit_state(space), _explicit_expectation, space.gens["gx"]
+    space = _GeneralSpace(mean_spin, hs=(route == "HS"))
+    return space, _general_state(space), _general_expectation, space.gens["g1"]
+
+
+_SPECIALISE = {"HD": {d_t: 2, d_r: 1}}
 
 
 def _monomial_value(state, particle: int, mono: tuple, which: str):
@@ -275,8 +351,8 @@ def _monomial_value(state, particle: int, mono: tuple, which: str):
     out = c2 ** mono[0] * w2 ** mono[1]
     if mono[2]:
         if len(state[particle]) < 3:
-            raise ValueError("c.w moments (r > 0) need explicit HS coordinates: dims='HS' "
-                             f"(or 'HD', where c.w = 0); got the {which} route")
+            raise ValueError("c.w moments (r > 0) are defined for dims='HS' (and vanish for "
+                             f"'HD'); got dims={which!r}")
         out *= state[particle][2] ** mono[2]
     return out
 
@@ -285,12 +361,13 @@ def _monomial_value(state, particle: int, mono: tuple, which: str):
 def _basic_integral(route: str, psi_mono: tuple, w1_mono: tuple, w2_mono: tuple,
                     mean_spin: bool):
     """I[c^2i w^2j (c.w)^k] with weight monomials on particles 1 and 2 (exponent triples)."""
-    space, (pre, post, _), expect = _space(route, mean_spin)
-    g1 = space.gens["g1"] if route == "general" else space.gens["gx"]
+    if route.startswith("HD") and (psi_mono[2] or w1_mono[2] or w2_mono[2]):
+        return sp.Integer(0)  # disks: c lies in the plane, omega is normal to it
+    space, (pre, post, _), expect, g1 = _space(route, mean_spin)
     weight = (_monomial_value(pre, 0, w1_mono, route) * _monomial_value(pre, 1, w2_mono, route))
     delta = (_monomial_value(post, 0, psi_mono, route)
              - _monomial_value(pre, 0, psi_mono, route))
-    return expect(space, g1 * delta * weight)
+    return expect(space, g1 * delta * weight).subs(_SPECIALISE.get(route, {}))
 
 
 def _monomials(poly_expr):
@@ -313,8 +390,9 @@ def collisional_integral(psi, dims: str = "general", weight1=1, weight2=1,
     psi : sympy expression
         Polynomial in ``c_sq`` (c^2), ``w_sq`` (w^2) and ``c_dot_w`` (c.w) of particle 1
         (symbols from :mod:`kinetics_sym.symbols`); coefficients may depend on d_t, d_r.
-    dims : {"general", "HD", "HS"}
-        Route: symbolic (d_t, d_r), or explicit disk / sphere coordinates.
+    dims : {"general", "HD", "HS", "HD-explicit", "HS-explicit"}
+        Route: symbolic (d_t, d_r); the general decomposition specialised to disks or spheres
+        (fast; "HS" also handles c.w); or explicit Cartesian coordinates (the independent check).
     weight1, weight2 : sympy expression
         Polynomial factors multiplying phi_M on particles 1 and 2 (same placeholders), e.g.
         1 + a20 S_2(c^2). The distribution is phi_M(c1) phi_M(w1) weight1 x (same for 2).
@@ -350,19 +428,26 @@ def collisional_moment(p: int, q: int, r: int = 0, dims: str = "general", weight
     if r < 0:
         raise ValueError(f"r={r!r} is out of range; allowed: integers >= 0")
     psi = c_sq ** (p // 2) * w_sq ** (q // 2) * c_dot_w**r
-    if dims == "HD" and r > 0:
+    if dims.startswith("HD") and r > 0:
         return sp.Integer(0)  # c lies in the plane, omega is normal to it
+    if (r + _cw_degree(weight1) + _cw_degree(weight2)) % 2:
+        return sp.Integer(0)  # c.w is a pseudoscalar: odd total degree averages to zero
     return -collisional_integral(psi, dims, weight1, weight2)
+
+
+def _cw_degree(weight) -> int:
+    """Parity of the c.w degree of a weight polynomial (0 if it has both parities)."""
+    degrees = {m[2] % 2 for m, _ in _monomials(weight)}
+    return degrees.pop() if len(degrees) == 1 else 0
 
 
 @disk_cached
 def mean_spin_integral(dims: str = "general"):
     """I[w . w0] / |w0|^2 with a mean spin w0 (direction-averaged), used for zeta_Omega*."""
     route = _check_route(dims)
-    space, (pre, post, spin), expect = _space(route, True)
-    g1 = space.gens["g1"] if route == "general" else space.gens["gx"]
-    value = expect(space, g1 * (spin[1] - spin[0]))
-    dr_val = {"general": d_r, "HD": 1, "HS": 3}[route]
+    space, (pre, post, spin), expect, g1 = _space(route, True)
+    value = expect(space, g1 * (spin[1] - spin[0])).subs(_SPECIALISE.get(route, {}))
+    dr_val = {"general": d_r}.get(route, 1 if route.startswith("HD") else 3)
     return sp.expand(value / (dr_val * X / 2))
 
 

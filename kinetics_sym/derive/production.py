@@ -27,8 +27,10 @@ def dims_values(dims: str):
     """(d_t, d_r) as SymPy objects for a route: symbols for "general", integers otherwise."""
     if dims not in ROUTES:
         raise ValueError(f"dims={dims!r} is not allowed; allowed values: {', '.join(ROUTES)}")
-    return {"general": (d_t, d_r), "HD": (sp.Integer(2), sp.Integer(1)),
-            "HS": (sp.Integer(3), sp.Integer(3))}[dims]
+    if dims == "general":
+        return d_t, d_r
+    return (sp.Integer(2), sp.Integer(1)) if dims.startswith("HD") else (sp.Integer(3),
+                                                                          sp.Integer(3))
 
 
 def _tidy(expr):
@@ -41,7 +43,7 @@ def production_rates_ma(dims: str = "general") -> dict:
 
     Parameters
     ----------
-    dims : {"general", "HD", "HS"}
+    dims : {"general", "HD", "HS", "HD-explicit", "HS-explicit"}
 
     Returns
     -------
