@@ -126,3 +126,30 @@ def test_initial_state_from_previous_run(tmp_path):
     assert b["T"].iloc[0] == pytest.approx(1.0, rel=1e-9)
     # the cumulants of the previous state are kept
     assert b["a02"].iloc[0] == pytest.approx(a["a02"].iloc[-1], abs=1e-9)
+
+
+def test_resume_refuses_a_different_scene(tmp_path):
+    raw = _small("free_cooling_hd.toml", N=2000, collisions_per_particle=1)
+    scene = tmp_path / "scene.toml"
+    _write_toml(scene, raw)
+    from kinetics_sym.dsmc import load_scene
+    run_scene(load_scene(scene), tmp_path / "out", progress=False)
+    raw["run"]["workers"] = 1  # does not change the results: allowed
+    _write_toml(scene, raw)
+    run_scene(load_scene(scene), tmp_path / "out", resume=True, progress=False)
+    raw["collisions"]["alpha"] = 0.8
+    _write_toml(scene, raw)
+    with pytest.raises(ValueError, match="scene.toml"):
+        run_scene(load_scene(scene), tmp_path / "out", resume=True, progress=False)
+
+
+def test_histograms_have_replica_sem(tmp_path):
+    raw = _small("free_cooling_hd.toml", N=2000, collisions_per_particle=1, replicas=2)
+    raw["observables"]["record"] = ["T", "hist_c", "hist_w"]
+    run_scene(parse_scene(raw), tmp_path, progress=False)
+    h = pd.read_csv(tmp_path / "histograms.csv")
+    assert {"pdf_final_sem", "pdf_steady_sem"} <= set(h.columns)
+    bulk = h[(h["quantity"] == "hist_c") & (h["bin_lo"] > 0.3) & (h["bin_hi"] < 1.5)]
+    sem = bulk["pdf_final_sem"]
+    assert sem.notna().all() and (sem >= 0).all() and sem.mean() > 0
+    assert (sem < bulk["pdf_final"]).all()

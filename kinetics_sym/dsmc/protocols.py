@@ -13,6 +13,8 @@ Output of :func:`run_scene` in ``out``:
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import multiprocessing as mp
 import os
@@ -28,10 +30,40 @@ from kinetics_sym.dsmc.io import (CsvAppender, Progress, load_checkpoint, load_s
 from kinetics_sym.dsmc.observables import HIST_EDGES, reference_counts
 from kinetics_sym.dsmc.scene import Driving, Scene
 
-__all__ = ["run_scene", "phases_for", "replica_seeds", "steady_average"]
+__all__ = ["run_scene", "phases_for", "replica_seeds", "steady_average", "scene_hash",
+           "check_resume"]
 
 OUTPUTS = ("timeseries.csv", "summary.json", "replicas", "checkpoints", "final_state.npz",
            "rescalings.csv", "histograms.csv")
+
+
+#: scene fields that do not change the results (file location, process count, checkpoint cadence)
+HASH_EXCLUDED = ("source", "workers", "checkpoint_every")
+
+
+def scene_hash(scene: Scene) -> str:
+    """SHA-256 of the canonical JSON of the scene, without :data:`HASH_EXCLUDED` fields.
+
+    Stored in every checkpoint; ``--resume`` refuses a scene whose hash differs.
+    """
+    d = {k: v for k, v in scene.to_dict().items() if k not in HASH_EXCLUDED}
+    return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def check_resume(scene: Scene, out: Path) -> None:
+    """Raise ValueError if a checkpoint in ``out`` was written for a different scene."""
+    want = scene_hash(scene)
+    for ckpt in sorted((Path(out) / "checkpoints").glob("r*.npz")):
+        with np.load(ckpt) as z:
+            meta = json.loads(bytes(z["_meta"]).decode())
+        have = meta.get("scene_hash")
+        if have is not None and have != want:
+            name = scene.source or "<scene given as a dict>"
+            raise ValueError(
+                f"--resume: the scene {name!r} differs from the scene the checkpoint {str(ckpt)!r} "
+                f"was written for (scene hash {want[:12]} != {have[:12]}); allowed: the "
+                "unchanged scene (only run.workers and run.checkpoint_every may change), or a "
+                "run without --resume")
 
 
 def replica_seeds(scene: Scene) -> list[np.random.SeedSequence]:
@@ -93,7 +125,8 @@ def _run_replica(scene: Scene, r: int, out: str, resume: bool, progress: bool = 
 
     def save(branch: Branch | None) -> None:
         arrays, meta = branch.to_checkpoint() if branch is not None else ({}, None)
-        save_checkpoint(ckpt, arrays, {"done": done, "branch_index": bi, "current": meta})
+        save_checkpoint(ckpt, arrays, {"done": done, "branch_index": bi, "current": meta,
+                                       "scene_hash": scene_hash(scene)})
         last_ckpt[0] = time.perf_counter()
 
     def maybe_save(branch: Branch) -> None:
@@ -190,6 +223,8 @@ def run_scene(scene: Scene, out: str | Path, resume: bool = False,
                 shutil.rmtree(p)
             elif p.exists():
                 p.unlink()
+    if resume:
+        check_resume(scene, out)
     (out / "checkpoints").mkdir(exist_ok=True)
     if scene.replicas > 1:
         (out / "replicas").mkdir(exist_ok=True)
@@ -306,17 +341,41 @@ def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
     hists = [n for n in scene.record if n.startswith("hist_")]
     if hists:
         with open(out / "histograms.csv", "w") as fh:
-            fh.write("quantity,bin_lo,bin_hi,pdf_final,pdf_steady\n")
+            fh.write("quantity,bin_lo,bin_hi,pdf_final,pdf_steady,pdf_final_sem,"
+                     "pdf_steady_sem\n")
             for h in hists:
                 e = HIST_EDGES[h]
-                fin = sum(np.asarray(b["hist_final"].get(h, 0)) for b in branches)
-                std = sum(np.asarray(b["hist"].get(h, 0)) for b in branches)
+                width = np.diff(e)
+                per_fin = [sum(np.asarray(b["hist_final"].get(h, 0)) for b in res["branches"])
+                           for res in results]
+                per_std = [sum(np.asarray(b["hist"].get(h, 0)) for b in res["branches"])
+                           for res in results]
+                fin, std = sum(per_fin), sum(per_std)
+                sem_f, sem_s = _pdf_sem(per_fin, width), _pdf_sem(per_std, width)
                 for k in range(len(e) - 1):
-                    width = e[k + 1] - e[k]
-                    pf = _pdf(fin, k, width)
-                    ps = _pdf(std, k, width)
-                    fh.write(f"{h},{e[k]!r},{e[k + 1]!r},{pf!r},{ps!r}\n")
+                    pf = _pdf(fin, k, width[k])
+                    ps = _pdf(std, k, width[k])
+                    fh.write(f"{h},{float(e[k])!r},{float(e[k + 1])!r},{pf!r},{ps!r},{float(sem_f[k])!r},"
+                             f"{float(sem_s[k])!r}\n")
     return summary
+
+
+def _pdf_sem(per_replica, width) -> np.ndarray:
+    """Standard error over replicas of the per-replica pdfs (NaN with fewer than 2 replicas).
+
+    A single replica gets NaN: the counts of successive records are correlated, so their
+    Poisson error would understate the uncertainty.
+    """
+    nan = np.full(len(width), np.nan)
+    pdfs = []
+    for c in per_replica:
+        c = np.asarray(c, dtype=float)
+        if c.ndim == 0 or c.sum() == 0:
+            return nan
+        pdfs.append(c / (c.sum() * width))
+    if len(pdfs) < 2:
+        return nan
+    return np.std(pdfs, axis=0, ddof=1) / math.sqrt(len(pdfs))
 
 
 def _pdf(counts, k, width) -> float:
