@@ -210,6 +210,10 @@ def collisional_moment(p: int, q: int, r: int, dims: str, *, alpha, beta, kappa,
     d = get_dims(dims)
     values = {n: check_param(n, v) for n, v in
               (("alpha", alpha), ("beta", beta), ("kappa", kappa), ("theta", theta))}
-    func = getattr(_generated(f"moments_ma_{d.name.lower()}"), f"mu_{p}_{q}_{r}")
+    module = _generated(f"moments_ma_{d.name.lower()}")
+    func = getattr(module, f"mu_{p}_{q}_{r}", None)
+    if func is None:
+        raise ValueError(f"(p, q, r)=({p}, {q}, {r}) is outside the generated set for {d.name}; "
+                         f"allowed: {', '.join(n[3:] for n in module.__all__)}")
     with np.errstate(divide="ignore", invalid="ignore"):
         return _finish(func(**values))
