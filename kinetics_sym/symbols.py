@@ -34,3 +34,13 @@ c_sq = sp.Symbol("c_sq", nonnegative=True)
 w_sq = sp.Symbol("w_sq", nonnegative=True)
 c_dot_w = sp.Symbol("c_dot_w", real=True)
 __all__ += ["c_sq", "w_sq", "c_dot_w"]
+
+#: Sonine cumulants: smooth a_2, a_3 (thesis Eq. sonine_expansion_c) and the rough truncation
+#: a20 = a_20^(0), a02 = a_02^(0), a11 = a_11^(0), a00_1 = a_00^(1) (Eq. Sonine_expansion_IRHS).
+a2 = sp.Symbol("a2", real=True)
+a3 = sp.Symbol("a3", real=True)
+a20 = sp.Symbol("a20", real=True)
+a02 = sp.Symbol("a02", real=True)
+a11 = sp.Symbol("a11", real=True)
+a00_1 = sp.Symbol("a00_1", real=True)
+__all__ += ["a2", "a3", "a20", "a02", "a11", "a00_1"]
