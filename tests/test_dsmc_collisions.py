@@ -108,3 +108,21 @@ def test_bound_is_never_violated_in_cooling_gas():
         viol += collide_step(model, st, rng, 2000, flush=False)[1]
     assert viol == 0
     assert st.v_max >= np.sqrt((st.v ** 2).sum(axis=0)).max() - 1e-12
+
+
+@pytest.mark.parametrize("d_t", [2, 3])
+def test_sigma_is_uniform_on_the_half_space(d_t):
+    """One uniform per event gives sigma uniform on the half circle / hemisphere y >= 0."""
+    from kinetics_sym.dsmc.collisions import _sigma
+    n = 400000
+    sig = _sigma(np.random.default_rng(2).random(n), d_t)
+    np.testing.assert_allclose((sig ** 2).sum(axis=0), 1.0, atol=1e-12)
+    assert (sig[1] >= 0).all()
+    tol = 5 / np.sqrt(n)
+    second = np.einsum("in,jn->ij", sig, sig) / n
+    np.testing.assert_allclose(second, np.eye(d_t) / d_t, atol=tol)
+    mean_y = 2 / np.pi if d_t == 2 else 0.5  # <|y|> on the full circle / sphere
+    assert abs(sig[1].mean() - mean_y) < tol
+    for c in range(d_t):
+        if c != 1:
+            assert abs(sig[c].mean()) < tol

@@ -153,8 +153,10 @@ def _theta_ma(alpha, beta, kappa, d_t, d_r):
 def test_theta_hcs_against_maxwellian_approximation(tmp_path, dims, d_t, d_r, kappa):
     alpha, beta = 0.9, 0.0
     raw = _scene(dims=dims, kappa=kappa, alpha=alpha, beta=beta,
-                 run={"collisions_per_particle": 14}, record=("theta", "a20"), every=0.5,
-                 steady_from=7, N=20000 if dims == "HD" else 10000)
+                 run={"collisions_per_particle": 16}, record=("theta", "a20"), every=0.5,
+                 steady_from=9, N=20000 if dims == "HD" else 10000)
+    # steady_from = 9: at s = 7 theta (HS) is still relaxing, which biases its mean by ~2% and
+    # inflates the batch-means SEM to 0.5-1.3% across seeds (0.3-0.6% from s = 9)
     summ, _ = _run(tmp_path, "hcs", raw)
     th = summ["steady"]["theta"]
     ref = _theta_ma(alpha, beta, kappa, d_t, d_r)

@@ -25,10 +25,12 @@ produced it; v_max is raised after every wave and recomputed exactly on rescalin
 a candidate with |v12.sigma| > m_i + m_j is counted as a violation (expected 0, also in the
 heating Pidduck gas).
 
-Random numbers: one call ``rng.random((d_t + 1, M))`` per step. Row 0 gives the lead and u1
+Random numbers: three doubles per event, drawn for the whole step at once (``rng.random``
+filling a (3, M) block, behind the carried-over candidates). Row 0 gives the lead and u1
 (i = floor(N U0), u1 = N U0 - i, a 36-bit uniform independent of i), row 1 the partner and u2
-(the same split with N - 1 and a skip over i), rows 2.. the angles of sigma (half circle/
-hemisphere: the rule is invariant under sigma -> -sigma, so sin phi = sqrt(1 - cos^2 phi)).
+(the same split with N - 1 and a skip over i), row 2 sigma (see :func:`_sigma`: half circle or
+hemisphere, since the rule is invariant under sigma -> -sigma; for HS the double is split into
+26 bits for z and 27 bits for phi).
 
 Batching without bias: candidates are processed in *waves*. A candidate is free when its lead
 does not appear in an earlier candidate of the step (as lead or partner) and, if it survives
@@ -142,10 +144,10 @@ def refresh_bound(state: ParticleState) -> None:
 def draw_candidates(rng: np.random.Generator, n: int, m: int, d_t: int, v_m: float):
     """Draw m candidate events: lead i, partner j != i, t1 = u1 v_m, u2 and sigma angles.
 
-    One call ``rng.random((d_t + 1, m))``; see the module docstring for the split of a double
-    into an index and an independent uniform. Returns ``(i, j, t1, u2, ang)``.
+    One call ``rng.random((3, m))``; see the module docstring for the split of a double into an
+    index and an independent uniform. Returns ``(i, j, t1, u2, a)`` (``a``: sigma uniforms).
     """
-    r = rng.random((d_t + 1, m))
+    r = rng.random((3, m))
     x = r[0]
     x *= n
     i = x.astype(np.intp)
@@ -160,28 +162,40 @@ def draw_candidates(rng: np.random.Generator, n: int, m: int, d_t: int, v_m: flo
         np.minimum(j, n - 2, out=j)
     y -= j
     j += j >= i
-    return i, j, x, y, r[2:]
+    return i, j, x, y, r[2]
 
 
-def _sigma(ang: np.ndarray, d_t: int) -> np.ndarray:
+_Z_LEVELS = float(2 ** 26)
+
+
+def _sigma(a: np.ndarray, d_t: int) -> np.ndarray:
     """Unit vectors (d_t, n) uniform on the half circle (HD) or hemisphere (HS), y >= 0.
 
-    The pair test uses |v12.sigma| and the collision rule is invariant under sigma -> -sigma
-    (sigma is flipped so that sigma.v12 > 0), so a half-space of directions samples the same
-    collisions as the full circle/sphere; phi in [0, pi) lets sin(phi) = sqrt(1 - cos^2(phi)).
+    ``a`` holds one uniform per event. The pair test uses |v12.sigma| and the collision rule is
+    invariant under sigma -> -sigma (sigma is flipped so that sigma.v12 > 0), so a half-space of
+    directions samples the same collisions as the full circle/sphere, and phi in [0, pi) lets
+    sin(phi) = sqrt(1 - cos^2(phi)). HD: phi = pi a. HS: the 53-bit uniform is split into
+    k = floor(2^26 a) and f = 2^26 a - k (exactly independent, 26 and 27 bits); z is the midpoint
+    (2k + 1)/2^26 - 1 of one of 2^26 equal bins of [-1, 1] and phi = pi f.
     """
-    n = ang.shape[1]
+    n = a.shape[0]
     sig = np.empty((d_t, n))
     c, s_ = sig[0], sig[1]
-    np.multiply(ang[d_t - 2], math.pi, out=c)
+    if d_t == 2:
+        np.multiply(a, math.pi, out=c)
+    else:
+        z = sig[2]
+        np.multiply(a, _Z_LEVELS, out=c)
+        np.floor(c, out=z)
+        c -= z
+        c *= math.pi
+        z *= 2.0 / _Z_LEVELS
+        z += 1.0 / _Z_LEVELS - 1.0
     np.cos(c, out=c)
     np.multiply(c, c, out=s_)
     np.subtract(1.0, s_, out=s_)
     np.sqrt(s_, out=s_)
     if d_t == 3:
-        z = sig[2]
-        np.multiply(ang[0], 2.0, out=z)
-        z -= 1.0
         r = z * z
         np.subtract(1.0, r, out=r)
         np.sqrt(r, out=r)
@@ -296,20 +310,39 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
     """
     d_t, n_p = model.d_t, state.N
     vm = state.v_max
-    i, j, t1, u2, ang = draw_candidates(rng, n_p, m, d_t, vm)
-    bnd = None  # per-candidate bounds, only when carried-over candidates are present
-    if state.pending is not None:
-        pi, pj, pt1, pu2, pang, pbnd = state.pending
-        state.pending = None
-        i, j = np.concatenate((pi, i)), np.concatenate((pj, j))
-        t1, u2 = np.concatenate((pt1, t1)), np.concatenate((pu2, u2))
-        ang = np.concatenate((pang, ang), axis=1)
-        bnd = np.concatenate((pbnd, np.full(m, vm)))
+    pend, state.pending = state.pending, None
+    n_old = 0 if pend is None else pend[0].size
+    n_all = n_old + m
+    # new candidates are drawn behind the carried ones (no concatenation of the big arrays);
+    # three fills consume the stream exactly like rng.random((3, m)) in draw_candidates
+    r = np.empty((3, n_all))
+    for row in r:
+        rng.random(out=row[n_old:])
+    i, j = np.empty(n_all, dtype=np.intp), np.empty(n_all, dtype=np.intp)
+    t1, u2, ang = r[0], r[1], r[2]
+    x, y = t1[n_old:], u2[n_old:]
+    x *= n_p
+    i[n_old:] = x  # truncation = floor for x >= 0
+    if n_p & (n_p - 1) == 0:  # U0 N can round up to N only when N is a power of two
+        np.minimum(i, n_p - 1, out=i)
+    x -= i[n_old:]
+    x *= vm
+    y *= n_p - 1
+    jn = j[n_old:]
+    jn[:] = y
+    if (n_p - 1) & (n_p - 2) == 0:
+        np.minimum(jn, n_p - 2, out=jn)
+    y -= jn
+    jn += jn >= i[n_old:]
+    bnd = None  # per-candidate bounds, built only when a speed may exceed one
+    pbnd = None
+    if pend is not None:
+        i[:n_old], j[:n_old], t1[:n_old], u2[:n_old], ang[:n_old], pbnd = pend
     scr = state._scratch
     accepted = violations = 0
     stamp, speed, X = state.stamp, state.speed, state.X
     V, W, rough = X[:d_t], X[d_t:], X.shape[0] > d_t
-    bmin = vm if bnd is None else float(bnd.min())
+    bmin = vm if pbnd is None else min(vm, float(pbnd.min()))
     while i.size:
         n = i.size
         scr.ensure(n)
@@ -324,6 +357,10 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         # a speed can exceed a candidate's bound only once v_max has risen above it; counted
         # once per candidate, when it is evaluated (its lead is free)
         check = state.v_max > bmin
+        if check and bnd is None:
+            bnd = np.full(n, vm)
+            if pbnd is not None:
+                bnd[:n_old] = pbnd
         pas = t1 < si
         pas &= lead_free
         act = np.flatnonzero(pas)
@@ -343,7 +380,7 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
                 np.minimum(sia, ba, out=sia)
             vi = np.take(V, ia, axis=1)
             vj = np.take(V, ja, axis=1)
-            sig = _sigma(ang[:, act], d_t)
+            sig = _sigma(ang[act], d_t)
             g = vi - vj
             g *= sig
             vn = g.sum(axis=0)
@@ -373,10 +410,16 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         if not defer.any():
             break
         d = np.flatnonzero(defer)
-        i, j, t1, u2, ang = i[d], j[d], t1[d], u2[d], ang[:, d]
-        bnd = np.full(d.size, vm) if bnd is None else bnd[d]
+        i, j, t1, u2, ang = i[d], j[d], t1[d], u2[d], ang[d]
+        if bnd is not None:
+            bnd = bnd[d]
+        elif pbnd is not None:
+            bnd = np.full(d.size, vm)
+            old = d < n_old
+            bnd[old] = pbnd[d[old]]
+        pbnd, n_old = None, 0
         if not flush and i.size <= max(m, 1) // 4:
-            state.pending = (i, j, t1, u2, ang, bnd)
+            state.pending = (i, j, t1, u2, ang, np.full(d.size, vm) if bnd is None else bnd)
             break
     return accepted, violations
 
@@ -403,14 +446,17 @@ def collide_pairs_loop(model: CollisionModel, state: ParticleState, rng: np.rand
         if not t1[c] < sp:
             continue
         mp, mq = min(sp, vm), min(speed[q_], vm)
-        cp = math.cos(math.pi * ang[d_t - 2, c])  # half circle / hemisphere, see _sigma
-        sp_ = math.sqrt(1.0 - cp * cp)
+        ac = float(ang[c])  # half circle / hemisphere, see _sigma
         if d_t == 2:
-            sg = [cp, sp_]
+            cp = math.cos(math.pi * ac)
+            sg = [cp, math.sqrt(1.0 - cp * cp)]
         else:
-            z = 2.0 * ang[0, c] - 1.0
+            wz = ac * _Z_LEVELS
+            kz = math.floor(wz)
+            cp = math.cos(math.pi * (wz - kz))
+            z = kz * (2.0 / _Z_LEVELS) + (1.0 / _Z_LEVELS - 1.0)
             r = math.sqrt(1.0 - z * z)
-            sg = [r * cp, r * sp_, z]
+            sg = [r * cp, r * math.sqrt(1.0 - cp * cp), z]
         xp, xq = X[:, p], X[:, q_]
         v12 = [xp[x] - xq[x] for x in range(d_t)]
         vn = sum(sg[x] * v12[x] for x in range(d_t))
