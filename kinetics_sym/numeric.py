@@ -86,6 +86,9 @@ def evaluate(quantity: str, dims: str, approx: str = "ma", **params):
         if params.get(key) is None:
             raise ValueError(f"{key} is required for {quantity}; allowed range: "
                              f"{RANGES[key][4]}")
+    if quantity.startswith("a"):   # cumulants: warn when an algebraic tail makes them diverge
+        from kinetics_sym.numeric_tails import warn_if_divergent
+        warn_if_divergent(quantity, dims, approx=approx, **params)
     return entry.func(dims, **{k: v for k, v in params.items() if v is not None})
 
 
@@ -217,3 +220,6 @@ def collisional_moment(p: int, q: int, r: int, dims: str, *, alpha, beta, kappa,
                          f"allowed: {', '.join(n[3:] for n in module.__all__)}")
     with np.errstate(divide="ignore", invalid="ignore"):
         return _finish(func(**values))
+
+
+from kinetics_sym import numeric_tails  # noqa: E402,F401  (registers gamma_c, gamma_w, gamma_cw)

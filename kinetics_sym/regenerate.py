@@ -149,6 +149,8 @@ def build_generated(topics: Iterable[str], timer: StageTimer | None = None,
                       (os.cpu_count() or 1) if jobs is None else jobs)
             for dims in NUMERIC_DIMS:
                 out[f"moments_ma_{dims.lower()}.py"] = _moment_module(timer, dims)
+        elif topic == "tails":
+            out["tails.py"] = _derive("tails").generated_module(timer)
     return out
 
 
@@ -171,11 +173,13 @@ def build_tables(topics: Iterable[str], timer: StageTimer | None = None) -> dict
             out.update(timer.run("tables.energy_production_rates",
                                  tables.format_energy_production_rates, rates))
             out.update(timer.run("tables.theta_hcs_ma", tables.format_theta_hcs))
+        elif topic == "tails":
+            out.update(timer.run("tables.tail_exponents_ma", _derive("tails").tail_tables))
     return out
 
 
 TOPICS = {"two_body": ("tables",), "production_rates": ("generated", "tables"),
-          "moments": ("generated",)}
+          "moments": ("generated",), "tails": ("generated", "tables")}
 
 
 def _write(directory: Path, files: dict[str, str]) -> list[str]:

@@ -2,7 +2,8 @@
 
 Goes through the derive layer (SymPy is imported lazily, only by this command). Quantities:
 ``zeta_Omega``, ``xi_t``, ``xi_r``, ``zeta`` (Table energy_production_rates, MA), ``h_theta``,
-``theta_hcs`` (Eq. expr_theta_M) and ``mu_P_Q_R`` (collisional moment mu_PQ^(R), Maxwellian).
+``theta_hcs`` (Eq. expr_theta_M), ``mu_P_Q_R`` (collisional moment mu_PQ^(R), Maxwellian) and the
+tail exponents ``gamma_c``, ``gamma_w``, ``gamma_cw`` (in the HCS moments mu20, mu02).
 """
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ import re
 
 __all__ = ["register", "run", "derived_expression", "LATEX_QUANTITIES"]
 
-LATEX_QUANTITIES = ("zeta_Omega", "xi_t", "xi_r", "zeta", "h_theta", "theta_hcs", "mu_P_Q_R")
+LATEX_QUANTITIES = ("zeta_Omega", "xi_t", "xi_r", "zeta", "h_theta", "theta_hcs", "mu_P_Q_R",
+                    "gamma_c", "gamma_w", "gamma_cw")
 _DIMS = ("general", "HD", "HS")
 
 
@@ -41,6 +43,10 @@ def derived_expression(quantity: str, dims: str = "general"):
         return production.h_theta(dims)
     if quantity == "theta_hcs":
         return production.theta_hcs_ma(dims)
+    if quantity in ("gamma_c", "gamma_w", "gamma_cw"):   # tail exponents, in mu20 and mu02
+        from kinetics_sym.derive import tails
+
+        return tails.tail_exponents(dims)[quantity]
     raise ValueError(f"quantity={quantity!r} is not allowed; allowed values: "
                      f"{', '.join(LATEX_QUANTITIES)}")
 

@@ -1,0 +1,197 @@
+"""Numeric tail exponents gamma_c, gamma_w, gamma_cw and divergent-cumulant warnings.
+
+Registered in :data:`kinetics_sym.numeric.QUANTITIES` (``evaluate("gamma_w", "HD", ...)``,
+``kinetics-sym eval gamma_w --dims HD --alpha .. --beta .. --kappa ..``). Evaluated by the
+generated ``kinetics_sym/generated/tails.py`` (derivation: :mod:`kinetics_sym.derive.tails`):
+
+* gamma_c  : density of |c| ~ exp(-gamma_c c),   gamma_c = d_t beta_1 / mu20,
+* gamma_w  : density of |w| ~ w^(-gamma_w),      gamma_w = 1 + d_r K / mu02,
+* gamma_cw : density of x = c^2 w^2 ~ x^(-gamma_cw), gamma_cw = 1 + K / (2 (mu20/d_t + mu02/d_r)),
+
+with mu20 = d_t K xi_t*/2, mu02 = d_r K xi_r*/2 at the HCS (``approx="ma"``: MA rates at the MA
+theta_HCS). The algebraic tails make a_0q diverge for 2q >= gamma_w - 1 and a_jj for
+j >= gamma_cw - 1 (any a_pq containing a divergent <w^2q> diverges too, see
+:func:`divergent_cumulants`); :func:`warn_if_divergent` issues a
+:class:`DivergentCumulantWarning` and is called by :func:`kinetics_sym.numeric.evaluate` for every
+cumulant quantity ``a<p><q>[_hcs]``.
+
+Limits: Pidduck (alpha = beta = 1, no dissipation) gives +inf for all three (Maxwellian). For
+beta -> -1 at alpha < 1 the HCS cooling rate zeta* -> 0 (theta ~ (1+beta)^-2 and
+xi_r* ~ (1+beta)), so all three -> +inf like 1/(1+beta). At beta = -1 exactly (smooth particles)
+the rotations are frozen: gamma_w = gamma_cw = inf, while the translational HCS is the IHS one and
+gamma_c is the IHS value d_t beta_1/mu_2 with mu_2 = K (1 - alpha^2)/2 (MA) -- a singular limit,
+like theta_HCS.
+"""
+from __future__ import annotations
+
+import math
+import re
+import warnings
+
+import numpy as np
+
+from kinetics_sym.model import check_param, get_dims
+from kinetics_sym.numeric import (QUANTITIES, _finish, _generated, register_quantity, theta_hcs,
+                                  xi_r, xi_t)
+
+__all__ = ["DivergentCumulantWarning", "gamma_c", "gamma_w", "gamma_cw", "hcs_moments",
+           "divergent_cumulants", "first_divergent_orders", "warn_if_divergent", "TAIL_NAMES"]
+
+TAIL_NAMES = ("gamma_c", "gamma_w", "gamma_cw")
+_CUMULANT = re.compile(r"a(\d)(\d)(?:_hcs)?")
+
+
+class DivergentCumulantWarning(UserWarning):
+    """A requested cumulant is infinite at these parameters because of an algebraic tail."""
+
+
+def _K(d_t: int) -> float:
+    return math.sqrt(2.0) * math.pi ** ((d_t - 1) / 2) / math.gamma(d_t / 2)
+
+
+def hcs_moments(dims: str, approx: str = "ma", *, alpha, beta, kappa):
+    """(mu20, mu02) at the HCS: d_t K xi_t*/2 and d_r K xi_r*/2.
+
+    ``approx="ma"``: MA rates at the MA theta_HCS. ``approx="sonine"``: uses a registered
+    ``("zeta_hcs", "sonine")`` quantity (at the HCS xi_t* = xi_r* = zeta*); ValueError if the
+    Sonine HCS rates are not registered.
+    """
+    d = get_dims(dims)
+    a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
+    K = _K(d.d_t)
+    if approx == "ma":
+        th = np.asarray(theta_hcs(dims, alpha=a, beta=b, kappa=k), dtype=float)
+        th_safe = np.where(np.isfinite(th) & (th > 0), th, 1.0)
+        xt = np.asarray(xi_t(dims, alpha=a, beta=b, kappa=k, theta=th_safe), dtype=float)
+        xr = np.asarray(xi_r(dims, alpha=a, beta=b, kappa=k, theta=th_safe), dtype=float)
+        smooth = np.asarray(b) == -1.0
+        xr = np.where(smooth, 0.0, xr)   # rotations frozen for smooth particles
+        return d.d_t * K * xt / 2, d.d_r * K * xr / 2
+    if approx == "sonine":
+        entry = QUANTITIES.get(("zeta_hcs", "sonine"))
+        if entry is None:
+            raise ValueError("approx='sonine' needs the Sonine HCS cooling rate "
+                             "('zeta_hcs', 'sonine'), which is not registered; allowed: ma")
+        z = np.asarray(entry.func(dims, alpha=a, beta=b, kappa=k), dtype=float)
+        return d.d_t * K * z / 2, d.d_r * K * z / 2
+    raise ValueError(f"approx={approx!r} is not allowed; allowed values: ma, sonine")
+
+
+def _gamma(name: str, dims: str, approx: str, alpha, beta, kappa):
+    d = get_dims(dims)
+    m20, m02 = hcs_moments(dims, approx, alpha=alpha, beta=beta, kappa=kappa)
+    func = getattr(_generated("tails"), f"{name}_mu_{d.name}")
+    # an algebraic tail needs rotational dissipation (m02 > 0); smooth particles have frozen w
+    needs = (m20 > 0) if name == "gamma_c" else (m02 > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = np.asarray(func(mu20=np.where(m20 > 0, m20, 1.0), mu02=np.where(m02 > 0, m02, 1.0)),
+                           dtype=float)
+        value = np.where(needs, value, np.inf)
+    return _finish(value)
+
+
+def _register(name: str, approx: str, text: str):
+    @register_quantity(name, params=("alpha", "beta", "kappa"), approx=approx, summary=text)
+    def _func(dims, *, alpha, beta, kappa):
+        return _gamma(name, dims, approx, alpha, beta, kappa)
+    _func.__name__ = f"{name}_{approx}"
+    return _func
+
+
+_TEXT = {"gamma_c": "HCS translational tail rate gamma_c: density of |c| ~ exp(-gamma_c c)",
+         "gamma_w": "HCS rotational tail exponent gamma_w: density of |w| ~ w^-gamma_w",
+         "gamma_cw": "HCS joint tail exponent gamma_cw: density of c^2 w^2 ~ (c^2 w^2)^-gamma_cw"}
+for _name in TAIL_NAMES:
+    for _approx in ("ma", "sonine"):
+        _register(_name, _approx, f"{_TEXT[_name]} ({_approx.upper()} HCS rates)")
+
+
+def gamma_c(dims: str, approx: str = "ma", *, alpha, beta, kappa):
+    """gamma_c at the HCS (see module docstring).
+
+    >>> round(gamma_c("HD", alpha=0.9, beta=0.0, kappa=0.5), 4)
+    7.6792
+    """
+    return _gamma("gamma_c", dims, approx, alpha, beta, kappa)
+
+
+def gamma_w(dims: str, approx: str = "ma", *, alpha, beta, kappa):
+    """gamma_w at the HCS: radial density of |w| ~ w^-gamma_w."""
+    return _gamma("gamma_w", dims, approx, alpha, beta, kappa)
+
+
+def gamma_cw(dims: str, approx: str = "ma", *, alpha, beta, kappa):
+    """gamma_cw at the HCS: density of x = c^2 w^2 ~ x^-gamma_cw."""
+    return _gamma("gamma_cw", dims, approx, alpha, beta, kappa)
+
+
+def _scalar_gammas(dims, approx, alpha, beta, kappa):
+    if approx != "ma" and ("zeta_hcs", approx) not in QUANTITIES:
+        approx = "ma"
+    gw = float(_gamma("gamma_w", dims, approx, alpha, beta, kappa))
+    gcw = float(_gamma("gamma_cw", dims, approx, alpha, beta, kappa))
+    return gw, gcw
+
+
+def first_divergent_orders(dims: str, approx: str = "ma", *, alpha, beta, kappa):
+    """(q_min, j_min): smallest q >= 1 with 2q >= gamma_w - 1 and j >= 1 with j >= gamma_cw - 1.
+
+    ``None`` for an infinite exponent (no algebraic tail).
+    """
+    gw, gcw = _scalar_gammas(dims, approx, alpha, beta, kappa)
+    q = None if not math.isfinite(gw) else max(1, math.ceil((gw - 1) / 2 - 1e-12))
+    j = None if not math.isfinite(gcw) else max(1, math.ceil(gcw - 1 - 1e-12))
+    return q, j
+
+
+def _diverges(p: int, q: int, gw: float, gcw: float) -> str | None:
+    if q > 0 and 2 * q >= gw - 1:
+        return f"<w^{2 * q}> diverges: 2q = {2 * q} >= gamma_w - 1 = {gw - 1:.4g}"
+    if p == q and p > 0 and p >= gcw - 1:
+        return f"<(c^2 w^2)^{p}> diverges: j = {p} >= gamma_cw - 1 = {gcw - 1:.4g}"
+    return None
+
+
+def divergent_cumulants(dims: str, alpha, beta, kappa, approx: str = "ma",
+                        max_order: int = 6) -> list[str]:
+    """Names ``a<p><q>`` (p, q <= max_order, p + q >= 2) of the cumulants that diverge.
+
+    a_pq diverges when 2q >= gamma_w - 1 (it contains <w^2q> with a non-zero coefficient; for
+    p = 0 this is the thesis' a_0q statement) or, for p = q = j, when j >= gamma_cw - 1 (a_jj).
+    The exponents are those of ``approx`` (falls back to MA when that approximation has no HCS
+    rates). Empty at Pidduck and for smooth particles (no algebraic tails).
+
+    >>> divergent_cumulants("HD", 0.9, 0.0, 0.5)[:3]
+    ['a05', 'a06', 'a15']
+    """
+    gw, gcw = _scalar_gammas(dims, approx, alpha, beta, kappa)
+    return [f"a{p}{q}" for p in range(max_order + 1) for q in range(max_order + 1)
+            if p + q >= 2 and _diverges(p, q, gw, gcw)]
+
+
+def warn_if_divergent(name: str, dims: str, approx: str = "ma", **params) -> bool:
+    """Warn (:class:`DivergentCumulantWarning`) if cumulant ``name`` diverges; return True if so.
+
+    ``name`` is ``a<p><q>`` or ``a<p><q>_hcs`` (e.g. ``a02_hcs``); other names (``a00_1_hcs``,
+    ``a2_hcs``, non-cumulants) and calls without alpha, beta, kappa return False silently.
+    Meant to be called by every numeric evaluator of a cumulant.
+    """
+    m = _CUMULANT.fullmatch(str(name))
+    if m is None or any(params.get(k) is None for k in ("alpha", "beta", "kappa")):
+        return False
+    p, q = int(m.group(1)), int(m.group(2))
+    a, b, k = (np.asarray(params[n], dtype=float) for n in ("alpha", "beta", "kappa"))
+    if a.ndim or b.ndim or k.ndim:   # arrays: warn if any point diverges
+        pts = np.broadcast_arrays(a, b, k)
+        reasons = [r for x, y, z in zip(*(np.ravel(t) for t in pts))
+                   if (r := _diverges(p, q, *_scalar_gammas(dims, approx, x, y, z)))]
+        reason = reasons[0] if reasons else None
+    else:
+        reason = _diverges(p, q, *_scalar_gammas(dims, approx, float(a), float(b), float(k)))
+    if reason is None:
+        return False
+    warnings.warn(f"{name} diverges for {dims} at alpha={params['alpha']}, "
+                  f"beta={params['beta']}, kappa={params['kappa']}: {reason} "
+                  "(algebraic high-velocity tail, loss-term dominance estimate)",
+                  DivergentCumulantWarning, stacklevel=3)
+    return True
