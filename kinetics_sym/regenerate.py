@@ -28,12 +28,25 @@ from kinetics_sym.codegen import GENERATOR_VERSION, generate_module, rewrite_sta
 from kinetics_sym.symbols import X, alpha, beta, kappa, theta
 
 __all__ = ["TOPICS", "StageTimer", "build_generated", "build_tables", "regenerate",
-           "run_script", "GENERATED_DIR", "REPO_TABLES_DIR", "MOMENT_ORDERS"]
+           "run_script", "GENERATED_DIR", "REPO_TABLES_DIR", "MOMENT_ORDERS", "MOMENT_SKIP",
+           "moment_orders"]
 
 GENERATED_DIR = Path(__file__).resolve().parent / "generated"
 #: ``tables/`` of the source checkout (editable install / repository layout).
 REPO_TABLES_DIR = Path(__file__).resolve().parent.parent / "tables"
 MOMENT_ORDERS = ((0, 2, 4, 6), (0, 2, 4, 6), (0, 1, 2))
+#: Orders not generated yet: each of these HS r=2 moments takes minutes (and GBs) to derive with
+#: the current engine, beyond the cold-regeneration budget. numeric.collisional_moment raises a
+#: ValueError naming the generated set for them. (Open item: derive them once the engine is
+#: faster, then empty this set and rerun ``python derivations/moments.py``.)
+MOMENT_SKIP = {"HD": frozenset(), "HS": frozenset(
+    {(4, 4, 2), (6, 2, 2), (2, 6, 2), (6, 4, 2), (4, 6, 2), (6, 6, 2)})}
+
+
+def moment_orders(dims: str) -> list[tuple[int, int, int]]:
+    """The (p, q, r) of mu_pq^(r) written to ``generated/moments_ma_<dims>.py``."""
+    return [(p, q, r) for p in MOMENT_ORDERS[0] for q in MOMENT_ORDERS[1]
+            for r in MOMENT_ORDERS[2] if (p, q, r) not in MOMENT_SKIP[dims]]
 NUMERIC_DIMS = ("HD", "HS")
 _RATES = ("zeta_Omega", "xi_t", "xi_r", "zeta")
 _RATE_ARGS = {"zeta_Omega": (alpha, beta, kappa), "xi_t": (alpha, beta, kappa, theta, X),
@@ -96,14 +109,12 @@ def _production_module(timer: StageTimer) -> str:
 def _moment_module(timer: StageTimer, dims: str) -> str:
     moments = _derive("moments")
     exprs, docs = {}, {}
-    for p in MOMENT_ORDERS[0]:
-        for q in MOMENT_ORDERS[1]:
-            for r in MOMENT_ORDERS[2]:
-                name = f"mu_{p}_{q}_{r}"
-                exprs[name] = timer.run(f"derive.collisional_moment[{p},{q},{r},{dims}]",
-                                        moments.collisional_moment, p, q, r, dims)
-                docs[name] = (f"mu_{p}{q}^({r}) for {dims}, Maxwellian, zero mean spin "
-                              "(thesis Eq. coll_mom_IRHS_def).")
+    for p, q, r in moment_orders(dims):
+        name = f"mu_{p}_{q}_{r}"
+        exprs[name] = timer.run(f"derive.collisional_moment[{p},{q},{r},{dims}]",
+                                moments.collisional_moment, p, q, r, dims)
+        docs[name] = (f"mu_{p}{q}^({r}) for {dims}, Maxwellian, zero mean spin "
+                      "(thesis Eq. coll_mom_IRHS_def).")
     return timer.run(f"codegen.generate_module[moments_ma_{dims.lower()}]", generate_module,
                      exprs, (alpha, beta, kappa, theta),
                      title=f"Collisional moments mu_pq^(r), Maxwellian approximation, {dims}.",
@@ -125,8 +136,8 @@ def _prefetch_moments(jobs: int) -> None:
         return
     from concurrent.futures import ProcessPoolExecutor
 
-    orders = [(p, q, r, d) for d in NUMERIC_DIMS for p in MOMENT_ORDERS[0]
-              for q in MOMENT_ORDERS[1] for r in MOMENT_ORDERS[2] if not (d == "HD" and r)]
+    orders = [(p, q, r, d) for d in NUMERIC_DIMS for p, q, r in moment_orders(d)
+              if r % 2 == 0 and not (d == "HD" and r)]
     orders.sort(key=lambda o: (o[3] == "HS", o[0] + o[1] + 2 * o[2]), reverse=True)
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         list(pool.map(_moment_job, orders))
