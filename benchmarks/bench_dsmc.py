@@ -25,7 +25,7 @@ from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_
 from kinetics_sym.dsmc.engine import Branch
 from kinetics_sym.dsmc.protocols import phases_for
 
-__all__ = ["bench_case", "loop_rate", "measure_memory", "main"]
+__all__ = ["bench_case", "loop_rate", "main", "measure_memory"]
 
 
 def _scene(dims, beta, record, n, cpp, every=0.5):
@@ -45,34 +45,39 @@ def loop_rate(br: Branch, steps: int = 2) -> float:
     state = ParticleState(st.v.copy(), None if st.w is None else st.w.copy())
     model = CollisionModel(sc.d_t, sc.d_r, sc.alpha, sc.beta, sc.kappa)
     rng = np.random.default_rng(12345)
-    m = int(math.ceil(0.5 * sc.collision_prob * sc.N / (br.n_acc_total / br.n_cand)))
-    t0 = time.perf_counter()
+    m = math.ceil(0.5 * sc.collision_prob * sc.N / (br.n_acc_total / br.n_cand))
+    t0, c0 = time.perf_counter(), time.process_time()
     acc = sum(collide_pairs_loop(model, state, rng, m)[0] for _ in range(steps))
-    return acc / (time.perf_counter() - t0)
+    return acc / (time.perf_counter() - t0), acc / (time.process_time() - c0)
 
 
 def bench_case(dims, beta, record, n=100000, cpp=4.0, reps=5, every=0.5, loop=False) -> dict:
     """Median engine rate (full run with records and rescaling) and, optionally, loop ratio."""
-    rates, ratios, loops, loads, accr, viol = [], [], [], [], [], 0
+    rates, cpu, ratios, cpu_ratios, loops, loads, accr, viol = [], [], [], [], [], [], [], 0
     for r in range(reps):
         sc = _scene(dims, beta, record, n, cpp, every)
         br = Branch(sc, np.random.default_rng(r), phases_for(sc))
         loads.append(os.getloadavg()[0])
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         br.run()
         rate = br.n_acc_total / (time.perf_counter() - t0)
+        rate_cpu = br.n_acc_total / (time.process_time() - c0)
         rates.append(rate)
+        cpu.append(rate_cpu)
         accr.append(br.n_acc_total / br.n_cand)
         viol += br.violations
         if loop:
-            lp = loop_rate(br)
+            lp, lp_cpu = loop_rate(br)
             loops.append(lp)
             ratios.append(rate / lp)
+            cpu_ratios.append(rate_cpu / lp_cpu)
         loads.append(os.getloadavg()[0])
     out = {"rate": statistics.median(rates), "min": min(rates), "max": max(rates),
+           "cpu": statistics.median(cpu),
            "load": statistics.median(loads), "acc": statistics.median(accr), "viol": viol}
     if loop:
-        out.update(loop=statistics.median(loops), ratio=statistics.median(ratios))
+        out.update(loop=statistics.median(loops), ratio=statistics.median(ratios),
+                   cpu_ratio=statistics.median(cpu_ratios))
     return out
 
 
@@ -95,23 +100,25 @@ def main(argv=None) -> None:
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}, NumPy {np.__version__}, "
           f"load average at start {os.getloadavg()[0]:.2f}")
-    print("\n| case (N = 1e5, free cooling, alpha = 0.9) | accepted collisions/s, median "
-          "(min-max) | per-pair loop | vectorised / loop | acceptance | violations | load |")
-    print("|---|---|---|---|---|---|---|")
+    print("\n| case (N = 1e5, free cooling, alpha = 0.9) | accepted collisions per wall s, "
+          "median (min-max) | per CPU s | per-pair loop (wall) | vectorised / loop, wall (CPU) | "
+          "acceptance | violations | load |")
+    print("|---|---|---|---|---|---|---|---|")
     for dims in ("HD", "HS"):
         for beta, lab in ((0.0, "rough"), (-1.0, "smooth")):
             rec = ("T", "theta", "a20") if beta == 0.0 else ("T", "a20")
             res = bench_case(dims, beta, rec, reps=reps, loop=beta == 0.0)
-            lp = (f"{res['loop']:.3g} | {res['ratio']:.0f}x" if "loop" in res else "- | -")
+            lp = (f"{res['loop']:.3g} | {res['ratio']:.0f}x ({res['cpu_ratio']:.0f}x)"
+                  if "loop" in res else "- | -")
             print(f"| {dims} {lab}, records {', '.join(rec)} | {res['rate']:.3g} "
-                  f"({res['min']:.2g}-{res['max']:.2g}) | {lp} | {res['acc']:.3f} | "
-                  f"{res['viol']} | {res['load']:.1f} |", flush=True)
+                  f"({res['min']:.2g}-{res['max']:.2g}) | {res['cpu']:.3g} | {lp} | "
+                  f"{res['acc']:.3f} | {res['viol']} | {res['load']:.1f} |", flush=True)
         rec = ("T", "theta", "a20")
         h0 = bench_case(dims, 0.0, rec, reps=reps, every=0.05)
         h = bench_case(dims, 0.0, rec + ("hist_c", "hist_w", "hist_cw"), reps=reps, every=0.05)
         print(f"| {dims} rough, records every 0.05 in s, without / with the three histograms | "
-              f"{h0['rate']:.3g} / {h['rate']:.3g} | - | - | - | - | {h['load']:.1f} |",
-              flush=True)
+              f"{h0['rate']:.3g} / {h['rate']:.3g} | {h0['cpu']:.3g} / {h['cpu']:.3g} | - | - | "
+              f"- | - | {h['load']:.1f} |", flush=True)
     print("\n| memory per particle (rough, all scalar observables) | state arrays | peak traced "
           "(state + step + record temporaries) |")
     print("|---|---|---|")

@@ -52,8 +52,14 @@ import math
 
 import numpy as np
 
-__all__ = ["CollisionModel", "ParticleState", "collide_step", "collide_pairs_loop",
-           "draw_candidates", "refresh_bound"]
+__all__ = [
+    "CollisionModel",
+    "ParticleState",
+    "collide_pairs_loop",
+    "collide_step",
+    "draw_candidates",
+    "refresh_bound",
+]
 
 
 class CollisionModel:
@@ -405,8 +411,7 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
                 speed[ja] = s2
                 accepted += acc.size
                 top = max(float(s1.max()), float(s2.max()))
-                if top > state.v_max:
-                    state.v_max = top
+                state.v_max = max(state.v_max, top)
         if not defer.any():
             break
         d = np.flatnonzero(defer)

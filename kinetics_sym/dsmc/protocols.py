@@ -25,13 +25,27 @@ from pathlib import Path
 import numpy as np
 
 from kinetics_sym.dsmc.engine import Branch
-from kinetics_sym.dsmc.io import (CsvAppender, Progress, load_checkpoint, load_state,
-                                  save_checkpoint, save_state, truncate_csv, write_json_atomic)
+from kinetics_sym.dsmc.io import (
+    CsvAppender,
+    Progress,
+    load_checkpoint,
+    load_state,
+    save_checkpoint,
+    save_state,
+    truncate_csv,
+    write_json_atomic,
+)
 from kinetics_sym.dsmc.observables import HIST_EDGES, reference_counts
 from kinetics_sym.dsmc.scene import Driving, Scene
 
-__all__ = ["run_scene", "phases_for", "replica_seeds", "steady_average", "scene_hash",
-           "check_resume"]
+__all__ = [
+    "check_resume",
+    "phases_for",
+    "replica_seeds",
+    "run_scene",
+    "scene_hash",
+    "steady_average",
+]
 
 OUTPUTS = ("timeseries.csv", "summary.json", "replicas", "checkpoints", "final_state.npz",
            "rescalings.csv", "histograms.csv")
@@ -336,8 +350,7 @@ def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
     if resc:
         with open(out / "rescalings.csv", "w") as fh:
             fh.write("replica,branch,s,t,factor\n")
-            for r in resc:
-                fh.write(",".join(repr(x) if isinstance(x, float) else str(x) for x in r) + "\n")
+            fh.writelines(",".join(repr(x) if isinstance(x, float) else str(x) for x in r) + "\n" for r in resc)
     hists = [n for n in scene.record if n.startswith("hist_")]
     if hists:
         with open(out / "histograms.csv", "w") as fh:
