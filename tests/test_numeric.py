@@ -180,6 +180,21 @@ def test_moments_match_derivation(dims, orders):
         np.testing.assert_allclose(got, ref, rtol=1e-10, atol=1e-12)
 
 
+def test_generated_moment_set_matches_the_regeneration_manifest():
+    from kinetics_sym.generated import moments_ma_hd, moments_ma_hs
+    from kinetics_sym.regenerate import MOMENT_SKIP, moment_orders
+
+    for dims, module in (("HD", moments_ma_hd), ("HS", moments_ma_hs)):
+        assert module.__all__ == [f"mu_{p}_{q}_{r}" for p, q, r in moment_orders(dims)]
+        for p, q, r in MOMENT_SKIP[dims]:
+            with pytest.raises(ValueError, match="outside the generated set"):
+                numeric.collisional_moment(p, q, r, dims, alpha=.5, beta=0, kappa=.4, theta=1)
+    zero = numeric.collisional_moment(2, 2, 2, "HD", alpha=.5, beta=.2, kappa=.5, theta=1.1)
+    assert zero == 0.0   # c.w = 0 for disks
+    odd = numeric.collisional_moment(2, 2, 1, "HS", alpha=.5, beta=.2, kappa=.4, theta=1.1)
+    assert odd == 0.0    # c.w is a pseudoscalar
+
+
 @pytest.mark.parametrize("dims", ["HD", "HS"])
 def test_mu20_and_mu02_are_the_energy_production_rates(dims):
     """xi_t = 2 mu_20 / (d_t K_dt), xi_r = 2 mu_02 / (d_r K_dt) (thesis, after Eq. coll_mom)."""
