@@ -223,3 +223,4 @@ def collisional_moment(p: int, q: int, r: int, dims: str, *, alpha, beta, kappa,
 
 
 from kinetics_sym import numeric_tails  # noqa: E402,F401  (registers gamma_c, gamma_w, gamma_cw)
+from kinetics_sym import numeric_sonine  # noqa: E402,F401  (registers the Sonine quantities)

@@ -162,6 +162,10 @@ def build_generated(topics: Iterable[str], timer: StageTimer | None = None,
                 out[f"moments_ma_{dims.lower()}.py"] = _moment_module(timer, dims)
         elif topic == "tails":
             out["tails.py"] = _derive("tails").generated_module(timer)
+        elif topic == "sonine":  # Sonine approximation: see kinetics_sym/regenerate_sonine.py
+            from kinetics_sym.regenerate_sonine import sonine_module
+
+            out["sonine_hcs.py"] = sonine_module(timer)
     return out
 
 
@@ -186,11 +190,16 @@ def build_tables(topics: Iterable[str], timer: StageTimer | None = None) -> dict
             out.update(timer.run("tables.theta_hcs_ma", tables.format_theta_hcs))
         elif topic == "tails":
             out.update(timer.run("tables.tail_exponents_ma", _derive("tails").tail_tables))
+        elif topic == "sonine":
+            from kinetics_sym.regenerate_sonine import sonine_tables
+
+            out.update(sonine_tables(timer))
     return out
 
 
 TOPICS = {"two_body": ("tables",), "production_rates": ("generated", "tables"),
-          "moments": ("generated",), "tails": ("generated", "tables")}
+          "moments": ("generated",), "tails": ("generated", "tables"),
+          "sonine": ("generated", "tables")}
 
 
 def _write(directory: Path, files: dict[str, str]) -> list[str]:

@@ -25,11 +25,21 @@ d ln T/ds = -2 zeta*), hence
 
     d theta/ds = 2 theta (xi_t* - xi_r*) = (4 theta/K) (mu_20/d_t - mu_02/d_r).
 
-Variants (:data:`VARIANTS`): ``"linear"`` (default): the products mu_20 <psi> are linearised
-too, so the cumulant equations are affine in the cumulants at fixed theta and the HCS reduces to
-a 1-D root in theta. ``"nonlinear"``: only the collisional moments are linearised; the products
-keep their bilinear terms. The homogeneous stability of each (Jacobian at the fixed point; see
-:mod:`kinetics_sym.numeric_sonine`) is the thesis's criterion to choose; see docs.
+Variants (:data:`VARIANTS`):
+
+* ``"nonlinear"`` (default): only the collisional moments are linearised in the cumulants (the
+  thesis's "proper linearization of the relevant collisional moments"); the products
+  mu_20 <psi> keep their bilinear terms, so the HCS is a small nonlinear system (Newton from the
+  Maxwellian point in the numeric layer).
+* ``"linear"``: the products are linearised too, so at fixed theta the cumulant equations are
+  affine and the HCS reduces to a 1-D root in theta.
+
+Why the default: both agree (and are linearly stable) close to the Maxwellian, but the fully
+linear scheme loses the root near theta_MA where a02 is large (e.g. HD, kappa = 1/2,
+alpha = 0.5, beta = -0.5: it only has theta ~ 1.55 with a02 ~ 51), while the nonlinear one keeps
+a fixed point near theta_MA with small cumulants. The homogeneous stability of each (Jacobian
+at the fixed point, :func:`rough_jacobian`; eigenvalues in :mod:`kinetics_sym.numeric_sonine`)
+is the thesis's criterion to choose; ``tables/sonine_hcs.csv`` lists max Re(eigenvalue).
 """
 from __future__ import annotations
 
@@ -45,7 +55,7 @@ __all__ = ["VARIANTS", "DEFAULT_VARIANT", "moment_functions", "linearised_moment
            "rough_evolution", "rough_jacobian", "state_symbols"]
 
 VARIANTS = ("linear", "nonlinear")
-DEFAULT_VARIANT = "linear"
+DEFAULT_VARIANT = "nonlinear"
 
 
 def _tidy(expr):
