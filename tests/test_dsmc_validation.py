@@ -190,13 +190,17 @@ def test_step_does_not_bias_hcs_fast(tmp_path):
 
 @pytest.mark.slow
 def test_step_convergence_hcs_disks_a20(tmp_path):
-    """Disks (0.9, 0, kappa 0.5) at N = 1e5: a20 and theta vs step, extrapolated to zero."""
+    """Disks (0.9, 0, kappa 0.5) at N = 1e5: a20 and theta vs step, extrapolated to zero.
+
+    4 replicas: with 2, each SEM rests on one degree of freedom and can come out 10x too small
+    (a20 SEM 3e-5 against 4e-4 to 9e-4 at the other steps in one run).
+    """
     probs = [0.06, 0.02, 0.005]
     out = {}
     for p in probs:
         raw = _scene(alpha=0.9, beta=0.0, run={"collisions_per_particle": 30}, N=100000,
                      record=("theta", "a20"), every=0.25, steady_from=8, prob=p, seed=7,
-                     replicas=2)
+                     replicas=4)
         out[p] = _run(tmp_path, f"p{p}", raw)[0]["steady"]
     for k, expect in (("a20", -0.023), ("theta", None)):
         m = np.array([out[p][k]["mean"] for p in probs])
