@@ -22,6 +22,7 @@ def register(subparsers) -> None:
     p.add_argument("--approx", default="ma", help="approximation (default: ma)")
     for name in _PARAMS:
         p.add_argument(f"--{name}", metavar=name[0].upper() if name != "X" else "X")
+    p.add_argument("--variant", help="linearisation variant (Sonine quantities only)")
     p.add_argument("--json", action="store_true", help="print a JSON record")
     p.set_defaults(func=run)
 
@@ -31,6 +32,8 @@ def run(args) -> int:
 
     params = {n: parse_float(n, getattr(args, n)) for n in _PARAMS}
     params = {k: v for k, v in params.items() if v is not None}
+    if getattr(args, "variant", None):
+        params["variant"] = args.variant
     value = evaluate(args.quantity, args.dims, approx=args.approx, **params)
     emit(args.quantity, float(value), {"dims": args.dims, "approx": args.approx, **params},
          args.json)
