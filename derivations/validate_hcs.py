@@ -54,6 +54,23 @@ FULL = {"N": 100000, "replicas": 3, "s_max": 20.0, "s_from": 8.0, "collision_pro
 QUICK = {"N": 20000, "replicas": 2, "s_max": 6.0, "s_from": 3.0, "collision_prob": 0.05}
 
 
+def run_for(beta: float, base: dict) -> dict:
+    """Run parameters of one point: longer windows for beta < 0 (slow rotational relaxation).
+
+    The translational-rotational coupling is proportional to 1 + beta, so theta and above all
+    a02 relax over s ~ 1/(1 + beta): measured for HD (0.9, -0.9), a02 still grows from 0.09 at
+    s = 15 to about 0.6 at s = 150-200 (N = 1e4, s = 300 probe). The window therefore starts at
+    s_from = max(S_FROM, 15/(1 + beta)) and lasts max(12, 6/(1 + beta)); N is reduced to keep
+    the cost near that of the beta >= 0 points.
+    """
+    if beta >= 0 or base is QUICK:
+        return dict(base)
+    s_from = max(base["s_from"], 15.0 / (1.0 + beta))
+    s_max = s_from + max(12.0, 6.0 / (1.0 + beta))
+    n = int(min(base["N"], max(20000, round(base["N"] * 20.0 / s_max, -4))))
+    return dict(base, N=n, s_from=round(s_from, 1), s_max=round(s_max, 1))
+
+
 def point_key(dims: str, alpha: float, beta: float) -> str:
     return f"{dims}_a{alpha:g}_b{beta:g}"
 
@@ -108,10 +125,11 @@ def run_all(run: dict, points=None, raw_path: Path = RAW, workdir: Path | None =
         work = Path(workdir or tmp)
         for i, (dims, a, b) in enumerate(points):
             key = point_key(dims, a, b)
-            if key in raw and raw[key]["run"] == run:
+            run_ab = run_for(b, run)
+            if key in raw and raw[key]["run"] == run_ab:
                 continue
             t0 = time.time()
-            raw[key] = run_point(dims, a, b, run, work, seed=11 + i)
+            raw[key] = run_point(dims, a, b, run_ab, work, seed=11 + i)
             raw_path.write_text(json.dumps(raw, indent=1, sort_keys=True) + "\n")
             st = raw[key]["steady"]
             print(f"{key:>16}: theta={st['theta']['mean']:.4f}+-{st['theta']['sem']:.4f} "

@@ -9,7 +9,7 @@ generated ``kinetics_sym/generated/tails.py`` (derivation: :mod:`kinetics_sym.de
 * gamma_cw : density of x = c^2 w^2 ~ x^(-gamma_cw), gamma_cw = 1 + K / (2 (mu20/d_t + mu02/d_r)),
 
 with mu20 = d_t K xi_t*/2, mu02 = d_r K xi_r*/2 at the HCS (``approx="ma"``: MA rates at the MA
-theta_HCS). The algebraic tails make a_0q diverge for 2q >= gamma_w - 1 and a_jj for
+theta_HCS; ``approx="sonine"``: Sonine-linearised mu20 at the Sonine HCS state). The algebraic tails make a_0q diverge for 2q >= gamma_w - 1 and a_jj for
 j >= gamma_cw - 1 (any a_pq containing a divergent <w^2q> diverges too, see
 :func:`divergent_cumulants`); :func:`warn_if_divergent` issues a
 :class:`DivergentCumulantWarning` and is called by :func:`kinetics_sym.numeric.evaluate` for every
@@ -24,6 +24,7 @@ like theta_HCS.
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 import warnings
@@ -52,9 +53,9 @@ def _K(d_t: int) -> float:
 def hcs_moments(dims: str, approx: str = "ma", *, alpha, beta, kappa):
     """(mu20, mu02) at the HCS: d_t K xi_t*/2 and d_r K xi_r*/2.
 
-    ``approx="ma"``: MA rates at the MA theta_HCS. ``approx="sonine"``: uses a registered
-    ``("zeta_hcs", "sonine")`` quantity (at the HCS xi_t* = xi_r* = zeta*); ValueError if the
-    Sonine HCS rates are not registered.
+    ``approx="ma"``: MA rates at the MA theta_HCS. ``approx="sonine"``: the Sonine-linearised
+    mu20 (generated ``mu20_sonine_<dims>``) at the Sonine HCS state (theta, cumulants) of
+    :func:`kinetics_sym.numeric_sonine.hcs_state`, and mu02 = d_r mu20/d_t (HCS balance).
     """
     d = get_dims(dims)
     a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
@@ -68,13 +69,33 @@ def hcs_moments(dims: str, approx: str = "ma", *, alpha, beta, kappa):
         xr = np.where(smooth, 0.0, xr)   # rotations frozen for smooth particles
         return d.d_t * K * xt / 2, d.d_r * K * xr / 2
     if approx == "sonine":
-        entry = QUANTITIES.get(("zeta_hcs", "sonine"))
-        if entry is None:
-            raise ValueError("approx='sonine' needs the Sonine HCS cooling rate "
-                             "('zeta_hcs', 'sonine'), which is not registered; allowed: ma")
-        z = np.asarray(entry.func(dims, alpha=a, beta=b, kappa=k), dtype=float)
-        return d.d_t * K * z / 2, d.d_r * K * z / 2
+        m20 = np.vectorize(lambda x, y, z: _mu20_sonine_scalar(d.name, float(x), float(y),
+                                                               float(z)),
+                           otypes=[float])(*np.broadcast_arrays(a, b, k))
+        m20 = float(m20) if np.ndim(m20) == 0 else m20
+        m02 = np.where(np.asarray(b) == -1.0, 0.0, d.d_r * np.asarray(m20) / d.d_t)
+        return m20, _finish(m02)   # Sonine HCS: mu02/d_r = mu20/d_t; smooth: rotations frozen
     raise ValueError(f"approx={approx!r} is not allowed; allowed values: ma, sonine")
+
+
+@functools.lru_cache(maxsize=4096)
+def _mu20_sonine_scalar(dims: str, alpha: float, beta: float, kappa: float) -> float:
+    """Sonine-linearised mu20 at the Sonine HCS state of :mod:`kinetics_sym.numeric_sonine`.
+
+    Smooth particles (beta = -1) have no rough Sonine HCS: the MA (IHS) mu20 is returned, so that
+    gamma_c is the IHS value there as in the MA; Pidduck gives 0.
+    """
+    if beta == -1.0 or (alpha == 1.0 and beta == 1.0):
+        return float(hcs_moments(dims, "ma", alpha=alpha, beta=beta, kappa=kappa)[0])
+    try:
+        from kinetics_sym import numeric_sonine
+    except ImportError as exc:   # pragma: no cover - Sonine layer absent
+        raise ValueError("approx='sonine' needs kinetics_sym.numeric_sonine; allowed: ma") from exc
+
+    st = numeric_sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=kappa)
+    names = numeric_sonine.cumulant_names(dims)
+    func = getattr(_generated("tails"), f"mu20_sonine_{dims}")
+    return float(func(alpha, beta, kappa, st["theta"], *(st[n] for n in names)))
 
 
 def _gamma(name: str, dims: str, approx: str, alpha, beta, kappa):
@@ -126,10 +147,15 @@ def gamma_cw(dims: str, approx: str = "ma", *, alpha, beta, kappa):
 
 
 def _scalar_gammas(dims, approx, alpha, beta, kappa):
-    if approx != "ma" and ("zeta_hcs", approx) not in QUANTITIES:
+    if approx not in ("ma", "sonine") or ("theta_hcs", approx) not in QUANTITIES:
         approx = "ma"
-    gw = float(_gamma("gamma_w", dims, approx, alpha, beta, kappa))
-    gcw = float(_gamma("gamma_cw", dims, approx, alpha, beta, kappa))
+    try:
+        gw = float(_gamma("gamma_w", dims, approx, alpha, beta, kappa))
+        gcw = float(_gamma("gamma_cw", dims, approx, alpha, beta, kappa))
+    except ValueError:   # no Sonine HCS state at these parameters: MA exponents
+        if approx == "ma":
+            raise
+        return _scalar_gammas(dims, "ma", alpha, beta, kappa)
     return gw, gcw
 
 

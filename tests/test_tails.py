@@ -139,11 +139,34 @@ def test_arrays_broadcast():
 def test_ranges_are_validated():
     with pytest.raises(ValueError, match="alpha"):
         evaluate("gamma_c", "HD", alpha=1.5, beta=0.0, kappa=0.5)
-    with pytest.raises(ValueError, match="sonine"):
-        from kinetics_sym.numeric_tails import hcs_moments as hm
-        if ("zeta_hcs", "sonine") in QUANTITIES:
-            raise ValueError("sonine available")
-        hm("HD", "sonine", alpha=0.9, beta=0.0, kappa=0.5)
+    with pytest.raises(ValueError, match="approx"):
+        hcs_moments("HD", "exact", alpha=0.9, beta=0.0, kappa=0.5)
+
+
+@pytest.mark.parametrize("dims", ["HD", "HS"])
+def test_sonine_mu20_reduces_to_ma_and_sonine_exponents(dims):
+    """Generated Sonine mu20 at zero cumulants = MA mu20; Sonine exponents near MA ones."""
+    from kinetics_sym.generated import tails as gen
+
+    dt, _, kappa = DIMS[dims]
+    K = math.sqrt(2) * math.pi ** ((dt - 1) / 2) / math.gamma(dt / 2)
+    ncum = 3 if dims == "HD" else 4
+    for a, b, th in ((0.9, 0.0, 0.5), (0.6, 0.4, 1.7)):
+        xt = evaluate("xi_t", dims, alpha=a, beta=b, kappa=kappa, theta=th)
+        mu = float(getattr(gen, f"mu20_sonine_{dims}")(a, b, kappa, th, *([0.0] * ncum)))
+        assert mu == pytest.approx(dt * K * xt / 2, rel=1e-12)
+    if ("theta_hcs", "sonine") not in QUANTITIES:
+        pytest.skip("Sonine HCS not registered")
+    p = {"alpha": 0.9, "beta": 0.5, "kappa": kappa}
+    try:
+        vals = {n: evaluate(n, dims, approx="sonine", **p) for n in ("gamma_c", "gamma_w",
+                                                                      "gamma_cw")}
+    except ValueError as exc:   # Sonine fixed point not found (Sonine layer)
+        pytest.skip(str(exc))
+    for n, v in vals.items():
+        assert v == pytest.approx(evaluate(n, dims, **p), rel=0.05), n
+    # HCS identities hold for the Sonine exponents too (mu02/d_r = mu20/d_t)
+    assert vals["gamma_cw"] - 1 == pytest.approx((vals["gamma_w"] - 1) / 4, rel=1e-10)
 
 
 # --------------------------------------------------------------------------- divergences

@@ -191,13 +191,38 @@ def gammas_ma(dims: str = "general") -> dict:
     return out
 
 
+def mu20_sonine(dims: str):
+    """mu20 linearised in the Sonine cumulants (first non-trivial truncation of issue item 3).
+
+    mu20 = M + sum_c (d mu20/d a_c) a_c from :func:`kinetics_sym.derive.rough_sonine.
+    linearised_moments`; a function of (alpha, beta, kappa, theta, a20, a02, a11[, a00_1]). At
+    the Sonine HCS mu02/d_r = mu20/d_t (theta balance), so the Sonine tail exponents follow from
+    this one moment.
+    """
+    from kinetics_sym.derive.rough_sonine import linearised_moments
+    from kinetics_sym.derive.sonine import rough_cumulants
+
+    terms = linearised_moments(dims)["mu_2_0_0"]
+    cums = rough_cumulants(dims)
+    return terms["M"] + sp.Add(*[terms[name] * sym for name, (sym, _) in cums.items()])
+
+
+def sonine_args(dims: str) -> tuple:
+    """Arguments of the generated ``mu20_sonine_<dims>``."""
+    from kinetics_sym.derive.sonine import rough_cumulants
+    from kinetics_sym.symbols import alpha, beta, kappa, theta
+
+    return (alpha, beta, kappa, theta) + tuple(sym for sym, _ in rough_cumulants(dims).values())
+
+
 # --------------------------------------------------------------------------- codegen / tables
 def generated_module(timer=None) -> str:
     """Source of ``kinetics_sym/generated/tails.py`` (topic ``tails`` of the regeneration).
 
     For HD and HS: ``gamma_{c,w,cw}_mu_<dims>(mu20, mu02)`` (any approximation of the HCS
-    moments) and ``gamma_{c,w,cw}_ma_<dims>(alpha, beta, kappa, theta)`` (MA rates, X = 0; to be
-    evaluated at theta = theta_HCS).
+    moments), ``gamma_{c,w,cw}_ma_<dims>(alpha, beta, kappa, theta)`` (MA rates, X = 0; to be
+    evaluated at theta = theta_HCS) and ``mu20_sonine_<dims>(alpha, beta, kappa, theta, a20,
+    a02, a11[, a00_1])`` (Sonine-linearised mu20, for the Sonine HCS exponents).
     """
     from kinetics_sym.codegen import generate_module
     from kinetics_sym.symbols import alpha, beta, kappa, theta
@@ -219,6 +244,10 @@ def generated_module(timer=None) -> str:
             args[f"{name}_ma_{dims}"] = (alpha, beta, kappa, theta)
             docs[f"{name}_ma_{dims}"] = (f"{name} for {dims} with the MA rates at temperature "
                                          "ratio theta (use theta = theta_HCS), X = 0.")
+        exprs[f"mu20_sonine_{dims}"] = run(f"derive.mu20_sonine[{dims}]", mu20_sonine, dims)
+        args[f"mu20_sonine_{dims}"] = sonine_args(dims)
+        docs[f"mu20_sonine_{dims}"] = (f"mu20 for {dims} linearised in the Sonine cumulants "
+                                       "(evaluate at the Sonine HCS state).")
     return run("codegen.generate_module[tails]", generate_module, exprs, args,
                title="High-velocity tail exponents gamma_c, gamma_w, gamma_cw (HD, HS).",
                docs=docs, regenerate="python derivations/tails.py")
