@@ -83,7 +83,13 @@ def sonine_tables(timer) -> dict:
         for dims, kappa_v in SONINE_TABLE_POINTS:
             for a in _ALPHAS:
                 for b in _BETAS:
-                    h = ns.hcs_state(dims, alpha=a, beta=b, kappa=kappa_v)
+                    try:
+                        h = ns.hcs_state(dims, alpha=a, beta=b, kappa=kappa_v)
+                    except ValueError:  # no fixed point found: reported as NaN
+                        h = {n: float("nan") for n in ("theta", "a20", "a02", "a11", "a00_1",
+                                                       "max_re_eig")}
+                        h["theta_ma"] = float(ns.theta_hcs_ma(dims, alpha=a, beta=b,
+                                                              kappa=kappa_v))
                     rows.append((dims, kappa_v, a, b, h["theta_ma"], h["theta"], h["a20"],
                                  h["a02"], h["a11"], h.get("a00_1", float("nan")),
                                  h["max_re_eig"]))
@@ -95,7 +101,7 @@ def sonine_tables(timer) -> dict:
     for r in rows:
         csv.write(",".join([r[0]] + [f"{x:.6g}" for x in r[1:]]) + "\n")
     tex = io.StringIO()
-    tex.write("% HCS in the Sonine approximation (linear variant), generated -- DO NOT EDIT\n")
+    tex.write("% HCS in the Sonine approximation (default nonlinear variant), generated -- DO NOT EDIT\n")
     tex.write("\\begin{tabular}{llrrrrrrrrr}\n\\hline\n")
     tex.write("dims & $\\kappa$ & $\\alpha$ & $\\beta$ & $\\theta_\\mathrm{M}$ & "
               "$\\theta_\\mathrm{S}$ & $a_{20}$ & $a_{02}$ & $a_{11}$ & $a_{00}^{(1)}$ & "
