@@ -154,3 +154,14 @@ def test_sonine_module_is_byte_reproducible():
 
 
 _ = np
+
+
+def test_latex_sonine_quantities():
+    from kinetics_sym.cli.latex_cmd import derived_expression
+
+    a2_hd = derived_expression("a2_hcs", "HD")
+    assert a2_hd.subs(alpha, 1) == 0
+    m = derived_expression("a20_hcs", "HD")
+    assert m.shape == (3, 4)
+    with pytest.raises(ValueError, match="a00_1"):
+        derived_expression("a00_1_hcs", "HD")

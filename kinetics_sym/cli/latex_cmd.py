@@ -47,6 +47,8 @@ def derived_expression(quantity: str, dims: str = "general"):
         from kinetics_sym.derive import tails
 
         return tails.tail_exponents(dims)[quantity]
+    if quantity in _SONINE:  # Sonine approximation (kinetics_sym.derive.smooth / rough_sonine)
+        return _sonine_expression(quantity, dims)
     raise ValueError(f"quantity={quantity!r} is not allowed; allowed values: "
                      f"{', '.join(LATEX_QUANTITIES)}")
 
@@ -56,3 +58,33 @@ def run(args) -> int:
 
     print(sp.latex(derived_expression(args.quantity, args.dims)))
     return 0
+
+
+_SONINE = ("a2_hcs", "a3_hcs", "theta_hcs_sonine", "a20_hcs", "a02_hcs", "a11_hcs", "a00_1_hcs")
+LATEX_QUANTITIES = LATEX_QUANTITIES + _SONINE
+
+
+def _sonine_expression(quantity: str, dims: str):
+    """Smooth: closed-form HCS a2 / a3 (linear variant). Rough: the derived linear system
+    d a/ds = M(theta) a + b(theta) of the linear variant, as the augmented matrix [M | b]
+    (rows and columns a20, a02, a11[, a00_1]); theta_hcs_sonine: d theta/ds."""
+    if quantity in ("a2_hcs", "a3_hcs"):
+        from kinetics_sym.derive.smooth import smooth_hcs
+
+        return smooth_hcs(dims, "linear")[quantity[:2]]
+    if dims == "general" and quantity == "a00_1_hcs":
+        raise ValueError("a00_1_hcs is not allowed for dims=general; allowed values: HS")
+    if dims == "HD" and quantity == "a00_1_hcs":
+        raise ValueError("a00_1_hcs is not allowed for dims=HD; allowed values: HS")
+    import sympy as sp
+
+    from kinetics_sym.derive.rough_sonine import rough_evolution, state_symbols
+
+    rhs = rough_evolution(dims, "linear")
+    if quantity == "theta_hcs_sonine":
+        return rhs["theta"]
+    cums = state_symbols(dims)[1:]
+    zero = {c: 0 for c in cums}
+    rows = [[sp.factor(sp.diff(rhs[str(f)], c)) for c in cums]
+            + [sp.factor(rhs[str(f)].subs(zero))] for f in cums]
+    return sp.Matrix(rows)
