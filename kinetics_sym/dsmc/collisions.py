@@ -348,6 +348,7 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
     accepted = violations = 0
     stamp, speed, X = state.stamp, state.speed, state.X
     V, W, rough = X[:d_t], X[d_t:], X.shape[0] > d_t
+    full_rows = 0 < X.shape[0] - d_t < d_t
     bmin = vm if pbnd is None else min(vm, float(pbnd.min()))
     while i.size:
         n = i.size
@@ -384,8 +385,12 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
                 ba = vm if bnd is None else bnd[act]
                 np.minimum(sj, ba, out=sj)
                 np.minimum(sia, ba, out=sia)
-            vi = np.take(V, ia, axis=1)
-            vj = np.take(V, ja, axis=1)
+            if full_rows:  # few rotational rows (HD): gather everything once
+                xa, xb = np.take(X, ia, axis=1), np.take(X, ja, axis=1)
+                vi, vj = xa[:d_t], xb[:d_t]
+            else:
+                vi = np.take(V, ia, axis=1)
+                vj = np.take(V, ja, axis=1)
             sig = _sigma(ang[act], d_t)
             g = vi - vj
             g *= sig
@@ -398,7 +403,9 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
             acc = np.flatnonzero(sj < avn)
             if acc.size:
                 ia, ja = ia[acc], ja[acc]
-                if rough:  # angular velocities are gathered for accepted pairs only
+                if full_rows:
+                    xi, xj = xa[:, acc], xb[:, acc]
+                elif rough:  # angular velocities are gathered for accepted pairs only
                     xi = np.concatenate((vi[:, acc], np.take(W, ia, axis=1)))
                     xj = np.concatenate((vj[:, acc], np.take(W, ja, axis=1)))
                 else:
