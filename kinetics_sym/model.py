@@ -87,7 +87,7 @@ def check_param(name: str, value):
     ok &= (arr >= low) if lo_inc else (arr > low)
     ok &= (arr <= high) if hi_inc else (arr < high)
     if not np.all(ok):
-        bad = arr[~ok].flat[0] if arr.ndim else float(arr)
+        bad = float(arr[~ok].flat[0]) if arr.ndim else float(arr)
         raise ValueError(f"{name}={bad!r} is out of range; allowed range: {text}")
     return float(arr) if arr.ndim == 0 else arr
 

@@ -171,8 +171,9 @@ def theta_hcs(dims: str, *, alpha, beta, kappa):
     * beta -> -1 (quasi-smooth): h ~ (1 - alpha^2)/(1 + beta)^2 -> +inf, so theta -> inf.
       At exactly beta = -1 (smooth particles) collisions never touch the rotational energy,
       T_r stays constant while T_t decays, and no finite HCS ratio exists: **inf** is returned
-      (for alpha < 1). For alpha = 1, beta = -1 (elastic smooth) nothing is dissipated, every
-      theta is stationary and **nan** is returned (the limit beta -> -1 at alpha = 1 is 0).
+      (for alpha < 1). For alpha = 1, beta = -1 (elastic smooth) nothing is dissipated and
+      every theta is stationary: there is no HCS, and a ValueError says so (the limit
+      beta -> -1 at alpha = 1 is 0, the limit alpha -> 1 at beta = -1 is inf).
     * kappa -> 0: h ~ (beta^2 - alpha^2)/kappa diverges; float evaluation follows the limit
       (theta -> inf or -> 0) for any kappa representable above ~1e-300.
     * Pidduck (alpha = beta = 1): theta = 1 exactly (equipartition).
@@ -184,6 +185,10 @@ def theta_hcs(dims: str, *, alpha, beta, kappa):
     """
     d = get_dims(dims)
     r = d.d_t / d.d_r
+    a, b = np.broadcast_arrays(check_param("alpha", alpha), check_param("beta", beta))
+    if np.any((a == 1.0) & (b == -1.0)):
+        raise ValueError("alpha=1.0, beta=-1.0 (elastic smooth) has no HCS: every theta is "
+                         "stationary; allowed: alpha < 1 or beta > -1")
     h = np.asarray(h_theta(dims, alpha=alpha, beta=beta, kappa=kappa), dtype=float)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         big = np.abs(h) > 1e100

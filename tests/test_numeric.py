@@ -145,7 +145,8 @@ def test_theta_hcs_limits(dims):
     assert numeric.theta_hcs(dims, alpha=1.0, beta=1.0, kappa=k) == 1.0        # Pidduck
     assert numeric.theta_hcs(dims, alpha=1.0, beta=1.0, kappa=1e-9) == 1.0
     assert numeric.theta_hcs(dims, alpha=0.7, beta=-1.0, kappa=k) == np.inf    # smooth
-    assert np.isnan(numeric.theta_hcs(dims, alpha=1.0, beta=-1.0, kappa=k))   # elastic smooth
+    with pytest.raises(ValueError, match="elastic smooth"):                    # no HCS at all
+        numeric.theta_hcs(dims, alpha=1.0, beta=-1.0, kappa=k)
     near = numeric.theta_hcs(dims, alpha=0.7, beta=np.array([-1 + 1e-4, -1 + 1e-8]), kappa=k)
     assert near[1] > near[0] > 1e6                                               # -> inf
     assert numeric.theta_hcs(dims, alpha=1.0, beta=-1 + 1e-12, kappa=k) < 1e-9  # alpha=1 path

@@ -12,7 +12,7 @@ from kinetics_sym.derive.smooth import smooth_evolution
 from kinetics_sym.derive.sonine import sonine_psi
 from kinetics_sym.symbols import a2, a02, a11, a20, alpha, beta, d_r, d_t, kappa, theta
 from kinetics_sym.testing import assert_sym_equal
-from tests.mc_collision import sample_integrand
+from mc_collision import sample_integrand
 
 
 @pytest.mark.slow

@@ -8,7 +8,7 @@ from kinetics_sym.derive.smooth import (smooth_evolution, smooth_hcs, smooth_mom
 from kinetics_sym.derive.sonine import sonine_S
 from kinetics_sym.symbols import K_dt, a2, a3, alpha, beta, c_sq, d_t
 from kinetics_sym.testing import assert_sym_equal
-from tests.mc_collision import sample_integrand
+from mc_collision import sample_integrand
 
 
 def test_first_sonine_coefficients_match_thesis():
