@@ -23,6 +23,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import sys
@@ -151,13 +152,29 @@ def _try(name: str, dims: str, approx: str, **params):
             return float("nan")
 
 
+@functools.lru_cache(maxsize=None)
+def sonine_state(dims: str, alpha: float, beta: float) -> dict:
+    """Sonine HCS (theta and cumulants) in one solve; NaNs if unavailable or not found."""
+    nan = {"theta": float("nan"), **{c: float("nan") for c in CUMULANTS[dims]}}
+    if "theta_hcs" not in list_quantities("sonine"):
+        return nan
+    try:
+        from kinetics_sym import numeric_sonine
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            st = numeric_sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=KAPPA[dims])
+        return {k: float(st[k]) for k in nan}
+    except (ValueError, ImportError, AttributeError, np.linalg.LinAlgError):
+        return nan
+
+
 def theory(dims: str, alpha, beta) -> dict:
     """MA theta, Sonine theta and cumulants (NaN when unavailable) and tail exponents."""
     p = {"alpha": alpha, "beta": beta, "kappa": KAPPA[dims]}
-    out = {"theta_ma": _try("theta_hcs", dims, "ma", **p),
-           "theta_sonine": _try("theta_hcs", dims, "sonine", **p)}
+    son = sonine_state(dims, float(alpha), float(beta))
+    out = {"theta_ma": _try("theta_hcs", dims, "ma", **p), "theta_sonine": son["theta"]}
     for c in CUMULANTS[dims]:
-        out[f"{c}_sonine"] = _try(f"{c}_hcs", dims, "sonine", **p)
+        out[f"{c}_sonine"] = son[c]
     for g in ("gamma_c", "gamma_w", "gamma_cw"):
         out[f"{g}_ma"] = _try(g, dims, "ma", **p)
         out[f"{g}_sonine"] = _try(g, dims, "sonine", **p)
@@ -262,6 +279,9 @@ def write_tables(rows, csv_path=CSV, tex_path=TEX):
 
 
 def _curve(name, dims, approx, alpha, betas):
+    if approx == "sonine":
+        key = "theta" if name == "theta_hcs" else name[:-4]
+        return np.array([sonine_state(dims, float(alpha), float(b))[key] for b in betas])
     return np.array([_try(name, dims, approx, alpha=alpha, beta=float(b), kappa=KAPPA[dims])
                      for b in betas])
 
@@ -271,7 +291,7 @@ def plot_validation(raw, path=FIG):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    betas = np.linspace(-0.98, 1.0, 100)
+    betas = np.linspace(-0.95, 1.0, 27)   # one Sonine HCS solve per point: keep it coarse
     alphas = {0.9: "C0", 0.7: "C1", 0.5: "C2"}
     fig, axes = plt.subplots(2, 4, figsize=(15, 7), constrained_layout=True)
     for i, dims in enumerate(("HD", "HS")):
