@@ -1,0 +1,106 @@
+"""``kinetics-sym accuracy --dims HD --alpha A --beta B --kappa K [--dsmc-sizes 1000,10000] [--json]``.
+
+Error and wall time of MA, Sonine and short DSMC runs side by side
+(:func:`kinetics_sym.accuracy.accuracy_table`).
+"""
+from __future__ import annotations
+
+import json
+import math
+
+from kinetics_sym.cli._common import parse_float
+
+__all__ = ["format_table", "register", "run"]
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "accuracy", help="error vs wall time of MA, Sonine and DSMC at one HCS point",
+        description="Compare theta_hcs and a20 of MA, Sonine and short DSMC runs with the "
+                    "stored long DSMC reference (tables/hcs_dsmc_validation.csv), with the "
+                    "wall time of each.")
+    p.add_argument("--dims", required=True, help="HD (disks) or HS (spheres)")
+    p.add_argument("--alpha", required=True, metavar="A")
+    p.add_argument("--beta", required=True, metavar="B")
+    p.add_argument("--kappa", required=True, metavar="K")
+    p.add_argument("--dsmc-sizes", default="1000,10000",
+                   help="comma-separated particle numbers of the DSMC runs (default 1000,10000)")
+    p.add_argument("--seed", default="1", help="DSMC seed (default 1)")
+    p.add_argument("--json", action="store_true", help="print JSON records")
+    p.set_defaults(func=run)
+
+
+def _sizes(text: str) -> list[int]:
+    out = []
+    for part in (t.strip() for t in text.split(",")):
+        if not part:
+            continue
+        try:
+            out.append(int(float(part)) if float(part).is_integer() else int(part))
+        except ValueError:
+            raise ValueError(f"--dsmc-sizes entry {part!r} is not an integer; allowed: "
+                             "comma-separated integers >= 2, e.g. 1000,10000") from None
+    return out
+
+
+def _fmt(x, spec: str) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    return format(x, spec)
+
+
+def format_table(df) -> str:
+    """Plain-text side-by-side table (value ± SEM, |error|, relative error, wall time)."""
+    ref = df.attrs.get("reference", {})
+    head = (f"{df.attrs.get('dims')} alpha={df.attrs.get('alpha'):g} "
+            f"beta={df.attrs.get('beta'):g} kappa={df.attrs.get('kappa'):g}; reference "
+            f"theta={ref.get('theta_dsmc', math.nan):.6g}±{ref.get('theta_dsmc_sem', math.nan):.2g}"
+            f" a20={ref.get('a20_dsmc', math.nan):.4g}±{ref.get('a20_dsmc_sem', math.nan):.2g}"
+            f" ({ref.get('source', '?')}, N={ref.get('N', '?')} x {ref.get('replicas', '?')})")
+    cols = ["method", "theta", "|dtheta|", "rel", "a20", "|da20|", "wall time [s]"]
+    lines = []
+    for r in df.to_dict("records"):
+        th = _fmt(r["theta_hcs"], ".5f")
+        if not math.isnan(r["theta_sem"]):
+            th += f"±{r['theta_sem']:.1g}"
+        a = _fmt(r["a20"], ".4f")
+        if not math.isnan(r["a20_sem"]):
+            a += f"±{r['a20_sem']:.1g}"
+        lines.append([r["method"], th, _fmt(r["theta_abs_err"], ".2e"),
+                      _fmt(r["theta_rel_err"], ".2%"), a, _fmt(r["a20_abs_err"], ".2e"),
+                      f"{r['wall_time_s']:.3g}"])
+    widths = [max(len(c), *(len(l[i]) for l in lines)) for i, c in enumerate(cols)]
+    out = [head, "  ".join(c.ljust(w) for c, w in zip(cols, widths))]
+    out += ["  ".join(v.ljust(w) for v, w in zip(l, widths)).rstrip() for l in lines]
+    out += [f"note: {r['method']}: {r['note']}" for r in df.to_dict("records")
+            if isinstance(r["theta_hcs"], float) and math.isnan(r["theta_hcs"])]
+    return "\n".join(out)
+
+
+def _clean(v):
+    if isinstance(v, float) and math.isnan(v):
+        return None
+    if hasattr(v, "item"):
+        return _clean(v.item())
+    if v is not None and not isinstance(v, (str, int, float, bool)):
+        return None if str(v) == "<NA>" else str(v)
+    return v
+
+
+def run(args) -> int:
+    from kinetics_sym.accuracy import accuracy_table
+
+    params = {n: parse_float(n, getattr(args, n)) for n in ("alpha", "beta", "kappa")}
+    try:
+        seed = int(args.seed)
+    except ValueError:
+        raise ValueError(f"seed={args.seed!r} is not an integer") from None
+    df = accuracy_table(args.dims, dsmc_sizes=_sizes(args.dsmc_sizes), seed=seed, **params)
+    if args.json:
+        rows = [{k: _clean(v) for k, v in r.items()} for r in df.to_dict("records")]
+        meta = {k: (_clean(v) if not isinstance(v, dict) else {kk: _clean(vv) for kk, vv in v.items()})
+                for k, v in df.attrs.items()}
+        print(json.dumps({"params": meta, "rows": rows}))
+    else:
+        print(format_table(df))
+    return 0
