@@ -94,15 +94,20 @@ def format_theta_hcs() -> dict[str, str]:
     b = np.array(THETA_GRID["beta"])[None, :]
     rows = [["dims", "kappa", "alpha", "beta", "theta_hcs"]]
     tex_parts = []
+    # the elastic smooth corner (alpha=1, beta=-1) has no HCS: marked "undefined"
+    undefined = (a == 1.0) & (b == -1.0)
     for dims, kappa in UNIFORM_KAPPA.items():
-        values = numeric.theta_hcs(dims, alpha=a, beta=b, kappa=kappa)
+        values = numeric.theta_hcs(dims, alpha=np.where(undefined, 0.5, a), beta=b, kappa=kappa)
+        values = np.where(undefined, np.nan, values)
         for i, av in enumerate(THETA_GRID["alpha"]):
             for j, bv in enumerate(THETA_GRID["beta"]):
-                rows.append([dims, _fmt(kappa), _fmt(av), _fmt(bv), _fmt(values[i, j])])
+                rows.append([dims, _fmt(kappa), _fmt(av), _fmt(bv),
+                             "undefined" if undefined[i, j] else _fmt(values[i, j])])
         header = r"$\alpha \backslash \beta$ & " + " & ".join(
             f"${_fmt(bv)}$" for bv in THETA_GRID["beta"])
         body = [f"${_fmt(av)}$ & " + " & ".join(
-            r"$\infty$" if np.isinf(v) else f"{v:.4f}" for v in values[i])
+            "--" if np.isnan(v) else r"$\infty$" if np.isinf(v) else f"{v:.4f}"
+            for v in values[i])
             for i, av in enumerate(THETA_GRID["alpha"])]
         tex_parts.append(_tex_table(
             rf"$\theta_{{\mathrm{{HCS}}}}$ (Maxwellian approximation, Eq.\ expr\_theta\_M) "
