@@ -49,6 +49,24 @@ def _md(df) -> str:
     return "\n".join(out)
 
 
+def _summary(frames) -> str:
+    """Per method: points with a value, median / max relative theta error, median wall time."""
+    import pandas as pd
+
+    df = pd.concat(frames, ignore_index=True)
+    out = [("| method | points with a value | median rel err theta | max rel err theta | "
+            "median rel err a20 | median wall time [s] |"), "|---|---|---|---|---|---|"]
+    for method, g in df.groupby("method", sort=False):
+        ok = g.dropna(subset=["theta_hcs"])
+        if ok.empty:
+            out.append(f"| {method} | 0 / {len(g)} | - | - | - | {g['wall_time_s'].median():.3g} |")
+            continue
+        out.append(f"| {method} | {len(ok)} / {len(g)} | {ok['theta_rel_err'].median():.2%} | "
+                   f"{ok['theta_rel_err'].max():.2%} | {ok['a20_rel_err'].median():.0%} | "
+                   f"{g['wall_time_s'].median():.3g} |")
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1000,10000,100000")
@@ -57,10 +75,11 @@ def main(argv=None) -> int:
     sizes = tuple(int(s) for s in args.sizes.split(","))
     load_before = _uptime()
     t0 = time.perf_counter()
-    sections = []
+    sections, frames = [], []
     for dims, kappa, alpha, beta in POINTS:
         df = accuracy_table(dims, alpha, beta, kappa, dsmc_sizes=sizes, seed=1)
         print(format_table(df), flush=True)
+        frames.append(df)
         ref = df.attrs["reference"]
         sections.append(
             f"### {dims}, kappa = {kappa:g}, alpha = {alpha:g}, beta = {beta:g}\n\n"
@@ -95,6 +114,14 @@ more solve of the same cost, not included), and one timed `run_scene` call for e
 (including its small CSV output). The DSMC error of a single short run is mostly statistical
 and does not fall monotonically with N in every row: one seed, one run.
 
+Caveats. The reference is itself DSMC (same engine, N = 1e5): a DSMC row's error measures its
+noise, finite-N and short-window effects relative to a larger run, not an error against the
+Boltzmann equation; at N = 1e5 it is a consistency check. The Sonine time is that of the
+package's generic solver (a 121-point scan of the theta balance plus root polishing, about
+a thousand generated-RHS calls), not of the bare closed-form expressions; on this machine it
+costs more than a short DSMC run at N = 1000, and at alpha = 0.5, beta = 0 it finds no fixed
+point at all.
+
 ## Machine
 
 * {platform.platform()}, Python {platform.python_version()}, {platform.processor() or platform.machine()},
@@ -102,6 +129,10 @@ and does not fall monotonically with N in every row: one seed, one run.
 * load before: `{load_before}`
 * load after: `{load_after}`
 * total benchmark wall time: {total:.0f} s
+
+## Summary over the {len(frames)} points
+
+{_summary(frames)}
 
 ## Results
 
