@@ -200,8 +200,14 @@ def warn_if_divergent(name: str, dims: str, approx: str = "ma", **params) -> boo
 
     ``name`` is ``a<p><q>`` or ``a<p><q>_hcs`` (e.g. ``a02_hcs``); other names (``a00_1_hcs``,
     ``a2_hcs``, non-cumulants) and calls without alpha, beta, kappa return False silently.
-    Meant to be called by every numeric evaluator of a cumulant.
+    Meant to be called by every numeric evaluator of a cumulant (``evaluate`` does it).
+
+    ``approx`` is the approximation of the requested cumulant; the exponents used for the check
+    are the MA ones unless ``tails_approx="sonine"`` is passed: they are cheap, and the Sonine
+    exponents differ from them by < 4% over the validated range (docs/validation.md), which is
+    below the accuracy of the loss-dominance estimate itself.
     """
+    tails_approx = params.pop("tails_approx", "ma")
     m = _CUMULANT.fullmatch(str(name))
     if m is None or any(params.get(k) is None for k in ("alpha", "beta", "kappa")):
         return False
@@ -210,10 +216,11 @@ def warn_if_divergent(name: str, dims: str, approx: str = "ma", **params) -> boo
     if a.ndim or b.ndim or k.ndim:   # arrays: warn if any point diverges
         pts = np.broadcast_arrays(a, b, k)
         reasons = [r for x, y, z in zip(*(np.ravel(t) for t in pts))
-                   if (r := _diverges(p, q, *_scalar_gammas(dims, approx, x, y, z)))]
+                   if (r := _diverges(p, q, *_scalar_gammas(dims, tails_approx, x, y, z)))]
         reason = reasons[0] if reasons else None
     else:
-        reason = _diverges(p, q, *_scalar_gammas(dims, approx, float(a), float(b), float(k)))
+        reason = _diverges(p, q, *_scalar_gammas(dims, tails_approx, float(a), float(b),
+                                                 float(k)))
     if reason is None:
         return False
     warnings.warn(f"{name} diverges for {dims} at alpha={params['alpha']}, "
