@@ -34,7 +34,7 @@ from kinetics_sym.cache import disk_cached
 from kinetics_sym.derive.collision_rules import cross, dot
 from kinetics_sym.derive.gaussian import (IsotropicWick, full_line_moment, half_line_moment,
                                           poly_add, poly_scale)
-from kinetics_sym.symbols import (K_dt, X, alpha_bar, beta_bar, c_dot_w, c_sq, d_r, d_t, kappa,
+from kinetics_sym.symbols import (X, alpha_bar, beta_bar, c_dot_w, c_sq, d_r, d_t, kappa,
                                   theta, w_sq)
 
 __all__ = ["ROUTES", "collisional_integral", "collisional_moment", "mean_spin_integral"]
@@ -450,5 +450,3 @@ def mean_spin_integral(dims: str = "general"):
     dr_val = {"general": d_r}.get(route, 1 if route.startswith("HD") else 3)
     return sp.expand(value / (dr_val * X / 2))
 
-
-_ = K_dt  # K_dt is the natural unit of these integrals (mu_20 = d_t K_dt xi_t*/2)
