@@ -4,11 +4,12 @@ Registers, under ``approx="sonine"`` in :data:`kinetics_sym.numeric.QUANTITIES`:
 ``theta_hcs``, ``a20_hcs``, ``a02_hcs``, ``a11_hcs``, ``a00_1_hcs`` (spheres only) for rough
 particles, and ``a2_hcs``, ``a3_hcs`` for smooth particles (``dims`` HD | HS meaning d_t = 2 | 3).
 
-Rough HCS, variant ``"linear"``: at fixed theta the cumulant right-hand sides of the
+Rough HCS, variant ``"linear"`` (default; see :mod:`kinetics_sym.derive.rough_sonine` for why): at
+fixed theta the cumulant right-hand sides of the
 generated ODEs are affine in the cumulants, so a(theta) is one small linear solve; theta is then
 the root of d ln theta/ds = 0 (xi_t* = xi_r* with Sonine-corrected rates), found by bracketing
 around the Maxwellian-approximation theta and ``scipy.optimize.brentq``. The ``"nonlinear"``
-variant (default; see :mod:`kinetics_sym.derive.rough_sonine` for why) solves the full system
+variant solves the full system
 with ``scipy.optimize.fsolve`` from the Maxwellian point (theta_MA, 0, ...), falling back to the
 linear fixed point as the start. The homogeneous
 linear stability is the spectrum of the Jacobian of the full ODE system at the fixed point
@@ -36,7 +37,7 @@ __all__ = ["SMOOTH_VARIANTS", "ROUGH_VARIANTS", "cumulant_names", "rhs", "hcs_st
 
 SMOOTH_VARIANTS = ("linear", "linear_a2", "quadratic_a2")
 ROUGH_VARIANTS = ("nonlinear", "linear")
-DEFAULT_ROUGH = "nonlinear"
+DEFAULT_ROUGH = "linear"
 
 
 def _gen():

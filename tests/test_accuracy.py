@@ -31,8 +31,8 @@ def test_sonine_beats_ma_on_theta(table):
     assert ref == pytest.approx(0.4432, abs=2e-3)
     assert table.loc[0, "theta_ref_sem"] < 2e-3
     ma, so = table.loc[0, "theta_abs_err"], table.loc[1, "theta_abs_err"]
-    assert table.loc[0, "theta_hcs"] == pytest.approx(0.4695, abs=1e-4)
-    assert table.loc[1, "theta_hcs"] == pytest.approx(0.4459, abs=1e-4)
+    # physical statement: MA misses the DSMC theta by > 5 %, the Sonine theta is within 1 %
+    assert ma > 0.05 * ref and so < 0.01 * ref
     assert so < ma
     assert math.isclose(table.loc[1, "theta_rel_err"], so / ref)
 

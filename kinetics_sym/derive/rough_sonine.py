@@ -27,19 +27,22 @@ d ln T/ds = -2 zeta*), hence
 
 Variants (:data:`VARIANTS`):
 
-* ``"nonlinear"`` (default): only the collisional moments are linearised in the cumulants (the
+* ``"nonlinear"``: only the collisional moments are linearised in the cumulants (the
   thesis's "proper linearization of the relevant collisional moments"); the products
   mu_20 <psi> keep their bilinear terms, so the HCS is a small nonlinear system (Newton from the
   Maxwellian point in the numeric layer).
-* ``"linear"``: the products are linearised too, so at fixed theta the cumulant equations are
-  affine and the HCS reduces to a 1-D root in theta.
+* ``"linear"`` (default): the products are linearised too (the consistent first-order scheme),
+  so at fixed theta the cumulant equations are affine and the HCS reduces to a 1-D root in theta.
 
-Why the default: both agree (and are linearly stable) close to the Maxwellian, but the fully
-linear scheme loses the root near theta_MA where a02 is large (e.g. HD, kappa = 1/2,
-alpha = 0.5, beta = -0.5: it only has theta ~ 1.55 with a02 ~ 51), while the nonlinear one keeps
-a fixed point near theta_MA with small cumulants. The homogeneous stability of each (Jacobian
-at the fixed point, :func:`rough_jacobian`; eigenvalues in :mod:`kinetics_sym.numeric_sonine`)
-is the thesis's criterion to choose; ``tables/sonine_hcs.csv`` lists max Re(eigenvalue).
+Why the default: both agree (and are linearly stable) close to the Maxwellian. Against DSMC
+(tables/hcs_dsmc_validation.csv, 18 points) the linear scheme is closer wherever both have a
+fixed point (e.g. HD kappa = 1/2, (0.7, 0): theta 0.904 vs 0.885, DSMC 0.926; a02 0.67 vs 0.96,
+DSMC 0.53), and it keeps a stable fixed point at points where the nonlinear one has none (e.g.
+(0.5, -0.8): theta 123.4, DSMC 124.3; (0.5, 0)). Where a02 is of order one (e.g. (0.7, -0.5))
+its fixed point is unphysical (a02 ~ 20): the truncation breaks down there. The homogeneous
+stability of each (Jacobian at the fixed point, :func:`rough_jacobian`; eigenvalues in
+:mod:`kinetics_sym.numeric_sonine`) is the thesis's criterion to choose;
+``tables/sonine_hcs.csv`` lists max Re(eigenvalue).
 """
 from __future__ import annotations
 
@@ -55,7 +58,7 @@ __all__ = ["VARIANTS", "DEFAULT_VARIANT", "moment_functions", "linearised_moment
            "rough_evolution", "rough_jacobian", "state_symbols"]
 
 VARIANTS = ("linear", "nonlinear")
-DEFAULT_VARIANT = "nonlinear"
+DEFAULT_VARIANT = "linear"
 
 
 def _tidy(expr):
