@@ -24,6 +24,7 @@ linear stability is the spectrum of the Jacobian of the full ODE system at the f
 from __future__ import annotations
 
 import importlib
+import warnings
 
 import numpy as np
 
@@ -31,7 +32,8 @@ from kinetics_sym.model import check_param, get_dims
 from kinetics_sym.numeric import register_quantity, theta_hcs as theta_hcs_ma
 from kinetics_sym.numeric import xi_r as xi_r_ma, xi_t as xi_t_ma
 
-__all__ = ["SMOOTH_VARIANTS", "ROUGH_VARIANTS", "cumulant_names", "rhs", "hcs_state",
+__all__ = ["SMOOTH_VARIANTS", "ROUGH_VARIANTS", "SonineBreakdownWarning", "BREAKDOWN_LIMIT",
+           "cumulant_names", "rhs", "hcs_state",
            "a2_hcs", "a3_hcs", "theta_hcs", "a20_hcs", "a02_hcs", "a11_hcs", "a00_1_hcs",
            "evolve"]
 
@@ -164,6 +166,15 @@ def _theta_root(d, th_ma, a, b, k):
     return min(roots, key=lambda t: abs(np.log(t / th_ma)))
 
 
+class SonineBreakdownWarning(UserWarning):
+    """The Sonine fixed point has a cumulant of order one: the truncation is not reliable."""
+
+
+#: |cumulant| above which the first-order Sonine truncation is flagged (docs/validation.md:
+#: against DSMC the SA theta is worse than the MA one once a02 is of order one)
+BREAKDOWN_LIMIT = 1.0
+
+
 def hcs_state(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH) -> dict:
     """HCS fixed point of the rough Sonine ODEs and its homogeneous stability (scalars).
 
@@ -205,6 +216,12 @@ def hcs_state(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH) ->
     eig = np.linalg.eigvals(_jacobian(d, x, a, b, k, variant))
     out = {"theta": float(x[0]), **{n: float(v) for n, v in zip(names, x[1:])},
            "theta_ma": th_ma, "eigenvalues": eig, "max_re_eig": float(np.max(eig.real))}
+    worst = max(names, key=lambda n: abs(out[n]))
+    if abs(out[worst]) > BREAKDOWN_LIMIT:
+        warnings.warn(f"Sonine HCS at dims={d}, alpha={a}, beta={b}, kappa={k} has "
+                      f"{worst}={out[worst]:.3g} (|a| > {BREAKDOWN_LIMIT}): the first-order "
+                      "truncation has broken down; see docs/validation.md",
+                      SonineBreakdownWarning, stacklevel=2)
     return out
 
 

@@ -165,3 +165,17 @@ def test_latex_sonine_quantities():
     assert m.shape == (3, 4)
     with pytest.raises(ValueError, match="a00_1"):
         derived_expression("a00_1_hcs", "HD")
+
+
+def test_breakdown_is_flagged():
+    """Where the fixed point has a02 of order one the SA is worse than the MA against DSMC
+    (docs/validation.md); the API says so instead of returning the number silently."""
+    import warnings
+
+    from kinetics_sym.numeric_sonine import SonineBreakdownWarning, hcs_state
+    with pytest.warns(SonineBreakdownWarning, match="a02"):
+        hcs_state("HD", alpha=0.7, beta=-0.5, kappa=0.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SonineBreakdownWarning)
+        state = hcs_state("HD", alpha=0.9, beta=0.0, kappa=0.5)
+    assert abs(state["a02"]) < 0.3
