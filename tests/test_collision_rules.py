@@ -40,6 +40,11 @@ def test_linear_and_angular_momentum_about_contact(dims):
         assert_sym_equal(i_mom * w2p[k] + a2p[k] / 2, i_mom * w2[k] + a2[k] / 2)
 
 
+def _energy(v1, v2, w1, w2):
+    """Kinetic energy of the pair, m = sigma = 1, I = kappa/4."""
+    return (dot(v1, v1) + dot(v2, v2)) / 2 + kappa / 4 * (dot(w1, w1) + dot(w2, w2)) / 2
+
+
 def _contact_velocity(v1, v2, w1, w2, s):
     v12 = [a - b for a, b in zip(v1, v2)]
     s12 = [(a + b) / 2 for a, b in zip(w1, w2)]
@@ -62,12 +67,7 @@ def test_energy_change_per_collision(dims):
     v1, v2, w1, w2 = _vars(dims)
     s = _sigma(dims)
     v1p, v2p, w1p, w2p = direct_collision(v1, v2, w1, w2, s)
-    i_mom = kappa / 4
-
-    def energy(a, b, c, d):
-        return (dot(a, a) + dot(b, b)) / 2 + i_mom * (dot(c, c) + dot(d, d)) / 2
-
-    delta = energy(v1p, v2p, w1p, w2p) - energy(v1, v2, w1, w2)
+    delta = _energy(v1p, v2p, w1p, w2p) - _energy(v1, v2, w1, w2)
     assert_sym_equal(delta, energy_change(v1, v2, w1, w2, s))
     assert all(sp.expand(delta.subs(pt)) <= 0 for pt in _random_points(v1 + v2 + w1 + w2))
 
@@ -89,9 +89,7 @@ def test_printed_energy_formula_has_a_factor_two_misprint():
     v1, v2, w1, w2 = _vars("HS")
     s = _sigma("HS")
     v1p, v2p, w1p, w2p = direct_collision(v1, v2, w1, w2, s)
-    i_mom = kappa / 4
-    delta = ((dot(v1p, v1p) + dot(v2p, v2p) - dot(v1, v1) - dot(v2, v2)) / 2
-             + i_mom * (dot(w1p, w1p) + dot(w2p, w2p) - dot(w1, w1) - dot(w2, w2)) / 2)
+    delta = _energy(v1p, v2p, w1p, w2p) - _energy(v1, v2, w1, w2)
     v12 = [a - b for a, b in zip(v1, v2)]
     s12 = [(a + b) / 2 for a, b in zip(w1, w2)]
 

@@ -50,7 +50,7 @@ import sympy as sp
 
 from kinetics_sym.cache import disk_cached
 from kinetics_sym.derive.moments import collisional_integral
-from kinetics_sym.derive.sonine import (dims_dt_dr, maxwell_average, moment_from_cumulants,
+from kinetics_sym.derive.sonine import (dims_dt_dr, moment_from_cumulants,
                                         rough_cumulants, sonine_psi)
 from kinetics_sym.symbols import K_dt, c_dot_w, c_sq, d_t, theta, w_sq
 
@@ -73,10 +73,6 @@ def moment_functions(dims: str) -> dict:
     if dims.startswith("HS"):
         out["mu_0_0_2"] = (c_dot_w**2, (0, 0, 2))
     return out
-
-
-def _route(dims: str) -> str:
-    return dims
 
 
 @disk_cached
@@ -148,5 +144,3 @@ def rough_jacobian(dims: str = "general", variant: str = DEFAULT_VARIANT) -> sp.
     state = state_symbols(dims)
     return sp.Matrix([[sp.diff(rhs[str(f)], s) for s in state] for f in state])
 
-
-_ = maxwell_average

@@ -159,12 +159,6 @@ def _delta_integrands():
     return {k: sg * v for k, v in table.items()}
 
 
-_VECTOR_TERMS = {
-    "g": vector_symbol(r"c_{12}\mathbf{c}_{12}"),
-    "W": vector_symbol(r"c_{12}\mathbf{W}_{12}"),
-}
-
-
 def _extract_vector(expr):
     """Replace e-linear scalars by vector quantities (the coefficient of the probe e)."""
     rep = {dot_symbol("g", "e"): vector_symbol(r"\mathbf{c}_{12}"),
