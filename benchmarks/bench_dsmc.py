@@ -4,7 +4,7 @@ Run ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dsmc.py [--quick]``; prints
 for docs/benchmarks.md. Setup: free cooling, alpha = 0.9, kappa = 0.4, N = 1e5, one process (one
 core), at the scene's default per-step collision probability (``run.collision_prob``). Every
 figure is a median over repetitions; each repetition runs the engine and then the plain per-pair
-Python loop of the same algorithm (:func:`kinetics_sym.dsmc.collisions.collide_pairs_loop`) on
+Python loop of the same algorithm (:func:`kinetics_sym.dsmc.collisions_loop.collide_pairs_loop`) on
 the engine's final state, so that the speed-up is a ratio measured under the same machine load.
 The 1-minute load average is printed next to each row (the machine may be shared).
 """
@@ -21,7 +21,8 @@ import tracemalloc
 import numpy as np
 
 from kinetics_sym.dsmc import parse_scene
-from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_pairs_loop
+from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_step
+from kinetics_sym.dsmc.collisions_loop import collide_pairs_loop
 from kinetics_sym.dsmc.engine import Branch
 from kinetics_sym.dsmc.protocols import phases_for
 
@@ -35,25 +36,36 @@ def _scene(dims, beta, record, n, cpp, every=0.5):
                         "observables": {"record": list(record), "every": every}})
 
 
-def loop_rate(br: Branch, steps: int = 2) -> float:
-    """Accepted collisions/s of the per-pair loop on a copy of the branch's state.
+def loop_rate(br: Branch, steps: int = 2) -> tuple[float, float, float]:
+    """(loop per wall s, loop per CPU s, kernel per CPU s) on copies of the branch's final state.
 
-    Steps have the engine's size (the default collision probability and the measured
-    acceptance ratio); the loop pays no records, rescaling or checkpoints.
+    Batches have the engine's size (the scene's ``batch_prob`` and the measured acceptance
+    ratio). The loop and the bare vectorised kernel (:func:`collide_step` without records,
+    rescaling or checkpoints) run the same algorithm on the same state, so their ratio compares
+    like with like; the engine's full-run rate is the more conservative numerator.
     """
     sc, st = br.scene, br.state
-    state = ParticleState(st.v.copy(), None if st.w is None else st.w.copy())
     model = CollisionModel(sc.d_t, sc.d_r, sc.alpha, sc.beta, sc.kappa)
-    rng = np.random.default_rng(12345)
-    m = math.ceil(0.5 * sc.collision_prob * sc.N / (br.n_acc_total / br.n_cand))
+    m = math.ceil(0.5 * sc.batch_prob * sc.N / (br.n_acc_total / br.n_cand))
+
+    def fresh():
+        return ParticleState(st.v.copy(), None if st.w is None else st.w.copy())
+
+    state, rng = fresh(), np.random.default_rng(12345)
     t0, c0 = time.perf_counter(), time.process_time()
     acc = sum(collide_pairs_loop(model, state, rng, m)[0] for _ in range(steps))
-    return acc / (time.perf_counter() - t0), acc / (time.process_time() - c0)
+    loop_wall, loop_cpu = acc / (time.perf_counter() - t0), acc / (time.process_time() - c0)
+    state, rng = fresh(), np.random.default_rng(12345)
+    c0 = time.process_time()
+    acc = sum(collide_step(model, state, rng, m, flush=False)[0] for _ in range(40 * steps))
+    acc += collide_step(model, state, rng, 0, flush=True)[0]
+    return loop_wall, loop_cpu, acc / (time.process_time() - c0)
 
 
 def bench_case(dims, beta, record, n=100000, cpp=4.0, reps=5, every=0.5, loop=False) -> dict:
     """Median engine rate (full run with records and rescaling) and, optionally, loop ratio."""
     rates, cpu, ratios, cpu_ratios, loops, loads, accr, viol = [], [], [], [], [], [], [], 0
+    kratios = []
     for r in range(reps):
         sc = _scene(dims, beta, record, n, cpp, every)
         br = Branch(sc, np.random.default_rng(r), phases_for(sc))
@@ -67,17 +79,19 @@ def bench_case(dims, beta, record, n=100000, cpp=4.0, reps=5, every=0.5, loop=Fa
         accr.append(br.n_acc_total / br.n_cand)
         viol += br.violations
         if loop:
-            lp, lp_cpu = loop_rate(br)
+            lp, lp_cpu, kern = loop_rate(br)
             loops.append(lp)
             ratios.append(rate / lp)
             cpu_ratios.append(rate_cpu / lp_cpu)
+            kratios.append(kern / lp_cpu)
         loads.append(os.getloadavg()[0])
     out = {"rate": statistics.median(rates), "min": min(rates), "max": max(rates),
            "cpu": statistics.median(cpu),
            "load": statistics.median(loads), "acc": statistics.median(accr), "viol": viol}
     if loop:
         out.update(loop=statistics.median(loops), ratio=statistics.median(ratios),
-                   cpu_ratio=statistics.median(cpu_ratios))
+                   cpu_ratio=statistics.median(cpu_ratios),
+                   kernel_ratio=statistics.median(kratios))
     return out
 
 
@@ -101,15 +115,15 @@ def main(argv=None) -> None:
           f"Python {platform.python_version()}, NumPy {np.__version__}, "
           f"load average at start {os.getloadavg()[0]:.2f}")
     print("\n| case (N = 1e5, free cooling, alpha = 0.9) | accepted collisions per wall s, "
-          "median (min-max) | per CPU s | per-pair loop (wall) | vectorised / loop, wall (CPU) | "
-          "acceptance | violations | load |")
-    print("|---|---|---|---|---|---|---|---|")
+          "median (min-max) | per CPU s | per-pair loop (wall) | engine / loop, wall (CPU) | "
+          "kernel / loop (CPU) | acceptance | violations | load |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for dims in ("HD", "HS"):
         for beta, lab in ((0.0, "rough"), (-1.0, "smooth")):
             rec = ("T", "theta", "a20") if beta == 0.0 else ("T", "a20")
             res = bench_case(dims, beta, rec, reps=reps, loop=beta == 0.0)
-            lp = (f"{res['loop']:.3g} | {res['ratio']:.0f}x ({res['cpu_ratio']:.0f}x)"
-                  if "loop" in res else "- | -")
+            lp = (f"{res['loop']:.3g} | {res['ratio']:.0f}x ({res['cpu_ratio']:.0f}x) | "
+                  f"{res['kernel_ratio']:.0f}x" if "loop" in res else "- | - | -")
             print(f"| {dims} {lab}, records {', '.join(rec)} | {res['rate']:.3g} "
                   f"({res['min']:.2g}-{res['max']:.2g}) | {res['cpu']:.3g} | {lp} | "
                   f"{res['acc']:.3f} | {res['viol']} | {res['load']:.1f} |", flush=True)
@@ -118,7 +132,7 @@ def main(argv=None) -> None:
         h = bench_case(dims, 0.0, rec + ("hist_c", "hist_w", "hist_cw"), reps=reps, every=0.05)
         print(f"| {dims} rough, records every 0.05 in s, without / with the three histograms | "
               f"{h0['rate']:.3g} / {h['rate']:.3g} | {h0['cpu']:.3g} / {h['cpu']:.3g} | - | - | "
-              f"- | - | {h['load']:.1f} |", flush=True)
+              f"- | - | - | {h['load']:.1f} |", flush=True)
     print("\n| memory per particle (rough, all scalar observables) | state arrays | peak traced "
           "(state + step + record temporaries) |")
     print("|---|---|---|")

@@ -54,6 +54,7 @@ RANGES = {
     "N": (2.0, math.inf, True, False, "integers >= 2"),
     "replicas": (1.0, math.inf, True, False, "integers >= 1"),
     "collision_prob": (0.0, 0.5, False, True, "(0, 0.5]"),
+    "batch_prob": (0.0, 0.5, False, True, "(0, 0.5]"),
     "collisions_per_particle": (0.0, math.inf, False, False, "(0, inf)"),
     "time": (0.0, math.inf, False, False, "(0, inf)"),
     "every": (0.0, math.inf, False, False, "(0, inf)"),

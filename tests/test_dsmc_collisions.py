@@ -2,8 +2,9 @@
 import numpy as np
 import pytest
 
-from kinetics_sym.dsmc.collisions import (CollisionModel, ParticleState, collide_pairs_loop,
-                                          collide_step)
+from kinetics_sym.dsmc.collisions import (CollisionModel, ParticleState, collide_step,
+                                          refresh_bound)
+from kinetics_sym.dsmc.collisions_loop import collide_pairs_loop
 
 
 def _state(d_t, d_r, rough, n=3000, seed=0):
@@ -98,7 +99,7 @@ def test_angular_momentum_about_contact_and_energy_loss():
 
 
 def test_bound_is_never_violated_in_cooling_gas():
-    """B = 2 v_max >= |v1| + |v2| >= |v12.sigma| holds with incremental v_max updates."""
+    """|v1| + |v2| >= |v12| holds for every pair test; v_max is tracked incrementally."""
     v, w = _state(3, 3, True, n=20000)
     model = CollisionModel(3, 3, 0.5, 0.0, 0.4)
     st = ParticleState(v, w)
@@ -111,18 +112,77 @@ def test_bound_is_never_violated_in_cooling_gas():
 
 
 @pytest.mark.parametrize("d_t", [2, 3])
-def test_sigma_is_uniform_on_the_half_space(d_t):
-    """One uniform per event gives sigma uniform on the half circle / hemisphere y >= 0."""
-    from kinetics_sym.dsmc.collisions import _sigma
+def test_sigma_follows_the_collision_kernel(d_t):
+    """sigma_from_uniform samples Theta(g.s)(g.s) ds / (beta_1 |g|) (the Boltzmann kernel).
+
+    Independent route: weighted averages over sigma uniform on the full circle/sphere,
+    E_kernel[f] = <Theta(g.s)(g.s) f(s)> Omega/(beta_1 |g|), for several test functions.
+    """
+    from kinetics_sym.dsmc.collisions import SIGMA_NORM, sigma_from_uniform
+    rng = np.random.default_rng(2)
     n = 400000
-    sig = _sigma(np.random.default_rng(2).random(n), d_t)
+    g = np.tile(rng.standard_normal((d_t, 1)) * 2.0, (1, n))
+    gn = np.sqrt((g ** 2).sum(axis=0))
+    sig, vn = sigma_from_uniform(g, gn, rng.random(n), d_t)
     np.testing.assert_allclose((sig ** 2).sum(axis=0), 1.0, atol=1e-12)
-    assert (sig[1] >= 0).all()
-    tol = 5 / np.sqrt(n)
-    second = np.einsum("in,jn->ij", sig, sig) / n
-    np.testing.assert_allclose(second, np.eye(d_t) / d_t, atol=tol)
-    mean_y = 2 / np.pi if d_t == 2 else 0.5  # <|y|> on the full circle / sphere
-    assert abs(sig[1].mean() - mean_y) < tol
-    for c in range(d_t):
-        if c != 1:
-            assert abs(sig[c].mean()) < tol
+    np.testing.assert_allclose(vn, (sig * g).sum(axis=0), rtol=0, atol=1e-13 * gn[0])
+    assert (vn > 0).all()
+    u = rng.standard_normal((d_t, n))
+    u /= np.sqrt((u ** 2).sum(axis=0))
+    un = (u * g).sum(axis=0)
+    weight = np.where(un > 0, un, 0.0)
+    omega = 2 * np.pi if d_t == 2 else 4 * np.pi
+    e = np.eye(d_t)[0]
+    tests = [lambda s_: (s_ * g).sum(axis=0) / gn, lambda s_: ((s_ * g).sum(axis=0) / gn) ** 3,
+             lambda s_: s_[0], lambda s_: s_[0] * s_[-1], lambda s_: (s_.T @ e) ** 2]
+    for f in tests:
+        got = f(sig).mean()
+        ref_samples = weight * f(u) * omega / (SIGMA_NORM[d_t] * gn)
+        ref, err = ref_samples.mean(), ref_samples.std() / np.sqrt(n)
+        assert abs(got - ref) < 5 * err + 5 * f(sig).std() / np.sqrt(n)
+
+
+@pytest.mark.parametrize("dims", [(2, 1), (3, 3)])
+def test_leads_faster_than_the_scale_get_exact_extra_trials(dims):
+    """With v_m forced far below max|v| the acceptance per event is still <|g|>/(2 v_m).
+
+    Elastic smooth gas (stationary Maxwellian); the expectation is the exact pair average
+    <|v_i - v_j|> over all pairs of the state, independent of the thinning.
+    """
+    d_t, d_r = dims
+    v, _ = _state(d_t, d_r, False, n=1500, seed=4)
+    model = CollisionModel(d_t, d_r, 1.0, -1.0, 0.4)
+    st = ParticleState(v, None)
+    g = st.v[:, :, None] - st.v[:, None, :]
+    mean_g = np.sqrt((g ** 2).sum(axis=0)).sum() / (st.N * (st.N - 1))
+    rng = np.random.default_rng(11)
+    st.scale_fraction = 0.35
+    acc = events = vm_sum = 0
+    for _ in range(150):
+        refresh_bound(st)
+        vm = st.scale_fraction * st.v_max
+        n_acc = collide_step(model, st, rng, 400)[0]
+        acc += n_acc
+        events += 400
+        vm_sum += 400 / vm
+    assert st.extra_trials > 0.05 * acc
+    expect = mean_g / 2 * vm_sum
+    assert abs(acc - expect) < 5 * np.sqrt(expect)
+
+
+@pytest.mark.parametrize("dims", [(2, 1), (3, 3)])
+def test_heating_pidduck_gas_has_no_violations(dims):
+    """Rotational energy flowing into translation (theta = 10 -> 1) raises speeds within steps.
+
+    The old capped scheme counted violations here; extra trials make every test a true bound.
+    """
+    d_t, d_r = dims
+    rng = np.random.default_rng(6)
+    v = rng.standard_normal((d_t, 5000))
+    w = rng.standard_normal((d_r, 5000)) * np.sqrt(10 * 4 / 0.5)
+    model = CollisionModel(d_t, d_r, 1.0, 1.0, 0.5)
+    st = ParticleState(v, w)
+    viol = sum(collide_step(model, st, rng, 2500, flush=False)[1] for _ in range(150))
+    collide_step(model, st, rng, 0, flush=True)
+    assert viol == 0
+    assert st.v_max >= np.sqrt((st.v ** 2).sum(axis=0)).max() - 1e-12

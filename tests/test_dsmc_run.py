@@ -74,7 +74,7 @@ def _write_toml(path, raw):
 
 
 def test_killed_run_resumes_bit_for_bit(tmp_path):
-    raw = _small("free_cooling_hd.toml", N=20000, collisions_per_particle=12,
+    raw = _small("free_cooling_hd.toml", N=50000, collisions_per_particle=30,
                  checkpoint_every=0.2)
     raw["observables"]["every"] = 0.25
     scene = tmp_path / "scene.toml"
@@ -87,7 +87,7 @@ def test_killed_run_resumes_bit_for_bit(tmp_path):
     t0 = time.time()
     while not ckpt.exists() and time.time() - t0 < 60:
         time.sleep(0.05)
-    time.sleep(0.3)
+    time.sleep(0.1)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert not (tmp_path / "cut/summary.json").exists(), "run finished before the kill"

@@ -32,6 +32,7 @@ def _scene(dims="HD", kappa=0.5, alpha=0.9, beta=0.0, driving=None, initial=None
             "driving": driving or {"type": "none"},
             "initial": initial or {"type": "maxwellian", "T": 1.0, "theta": 1.0},
             "run": {"N": N, "seed": seed, "replicas": replicas, "collision_prob": prob,
+                    "batch_prob": prob,
                     **(run or {})},
             "observables": obs}
 
@@ -42,8 +43,8 @@ def _within(stat, expect, k=4.0, floor=0.0):
 
 def test_elastic_smooth_gas_relaxes_to_and_stays_maxwellian(tmp_path):
     raw = _scene(alpha=1.0, beta=-1.0, initial={"type": "gamma", "a2": 0.4, "T": 1.0},
-                 run={"collisions_per_particle": 8}, record=("T", "a2", "a3"),
-                 every=0.25, steady_from=3)
+                 run={"collisions_per_particle": 10}, record=("T", "a2", "a3"),
+                 every=0.25, steady_from=5, replicas=4)  # a2 ~ 0.4 exp(-0.9 s): 5e-3 at s = 5
     summ, df = _run(tmp_path, "el", raw)
     assert df["a2"].iloc[0] == pytest.approx(0.4, abs=0.05)
     for k in ("a2", "a3"):

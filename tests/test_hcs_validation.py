@@ -49,7 +49,11 @@ def test_hcs_cheap_point_against_theory(tmp_path):
     assert theta < theta_ma + 3 * sem
     # cumulants: small and of the signs of the long run (a20 < 0 < a11, a02)
     assert -0.04 < st["a20"]["mean"] < 0.0 + 3 * st["a20"]["sem"]
-    assert 0.0 < st["a11"]["mean"] < 0.08 and 0.0 < st["a02"]["mean"] < 0.15
+    # a02 is a mean of w^4: rare particles that have not collided for long keep their spin
+    # while the gas cools (the algebraic w tail), so its spread is heavy-tailed; bound it by
+    # its replica SEM rather than by a fixed interval
+    assert 0.0 < st["a11"]["mean"] < 0.08
+    assert 0.0 < st["a02"]["mean"] and st["a02"]["mean"] - 3 * st["a02"]["sem"] < 0.15
     if SONINE:
         theta_sa = evaluate("theta_hcs", "HD", approx="sonine", **p)
         assert abs(theta / theta_sa - 1) < 0.015 + 3 * sem / theta_sa

@@ -7,44 +7,50 @@ m = sigma = 1 so that I = kappa/4::
     v1,2' = v1,2 -/+ Q/m,     w1,2' = w1,2 - (2/kappa) sigma x Q
     abar  = (1+alpha)/2,      bbar = kappa/(1+kappa) (1+beta)/2,  S12 = (w1+w2)/2
 
-Algorithm (thesis Sec. DSMC, Alg. ``DSMC_main``, with the majorant thinned by speed). Per step,
-M candidate events are drawn for *ordered* pairs: a lead i uniform in 0..N-1 and a partner j != i
-uniform, with the step's bound v_m = v_max >= max_k |v_k|. With m_k = min(|v_k|, v_m) an event
-is accepted in two stages:
+Algorithm (thesis Sec. DSMC, Alg. ``DSMC_main``). A pair (i, j) collides with direction sigma at
+the rate Theta(g.sigma) (g.sigma) d sigma, g = v_i - v_j; integrated over sigma this is
+beta_1 |g| with beta_1 = int_{sigma.g>0} (sigma.g_hat) d sigma (2 for disks, pi for spheres).
+So sigma is *sampled* from its normalised law (g.sigma)/(beta_1 |g|) for accepted pairs (exact,
+no rejection on sigma), and only |g| is thinned:
 
-1. lead thinning: u1 v_m < |v_i|, i.e. probability m_i/v_m (about <|v|>/v_max ~ 1/4 survive,
-   and only their partners are ever read);
-2. pair test: u2 (m_i + m_j) < |v12.sigma|, sigma uniform on a half circle/hemisphere.
+1. lead: an event draws a lead i uniform in 0..N-1 and t1 = u1 v_m (v_m = the step's speed
+   scale, the tracked v_max). The lead makes n = #{k >= 0: t1 + k v_m < |v_i|} trials, so the
+   expected number of trials is exactly |v_i|/v_m for any speed. While |v_i| <= v_m this is
+   0 or 1 (probability |v_i|/v_m, about <|v|>/v_max ~ 1/4); a lead faster than the scale of its
+   event (a collision of the same step raised v_max) gets the extra trials as new events placed
+   right behind it, with fresh partners, so no rate is ever capped;
+2. pair test of each trial: partner j != i uniform, accepted iff u2 (|v_i| + |v_j|) < |g|.
+   |v_i| + |v_j| >= |g| (triangle inequality), so this is a true probability for every pair.
 
-Summed over the two orderings of a pair the acceptance rate is
-(m_i + m_j)/v_m x |v12.sigma|/(m_i + m_j) = |v12.sigma|/v_m, exactly the rate of the plain
-scheme with the pair bound B = 2 v_m (so the time of a step is unchanged). The bound is true iff
-|v12.sigma| <= m_i + m_j; while every speed is <= v_m this is the triangle inequality. A speed can
-exceed v_m only if a collision of the same step (or of the step a carried candidate was drawn in)
-produced it; v_max is raised after every wave and recomputed exactly on rescaling or driving, and
-a candidate with |v12.sigma| > m_i + m_j is counted as a violation (expected 0, also in the
-heating Pidduck gas).
+Summed over both orderings a pair is accepted at (|v_i| + |v_j|)/v_m x |g|/(|v_i| + |v_j|) =
+|g|/v_m per event: the plain scheme with the pair bound 2 v_m on |g|, whose time per event is
+2/(N beta_1 2 v_m) in units of n sigma^(d_t-1) (engine). ``violations`` counts |g| >
+|v_i| + |v_j| beyond round-off (impossible; kept as a check) and ``state.extra_trials`` the
+trials added for leads above their event's scale.
 
-Random numbers: three doubles per event, drawn for the whole step at once (``rng.random``
-filling a (3, M) block, behind the carried-over candidates). Row 0 gives the lead and u1
-(i = floor(N U0), u1 = N U0 - i, a 36-bit uniform independent of i), row 1 the partner and u2
-(the same split with N - 1 and a skip over i), row 2 sigma (see :func:`_sigma`: half circle or
-hemisphere, since the rule is invariant under sigma -> -sigma; for HS the double is split into
-26 bits for z and 27 bits for phi).
+Sigma given g: HD, sigma = c g_hat + s g_hat_perp with s = 2a - 1 uniform (density of the angle
+~ cos), c = sqrt(1 - s^2); HS, sigma = (g_hat + u)/|g_hat + u| with u uniform on the sphere
+(the cosine-weighted hemisphere about g_hat; one double split into 26 bits for u_z and 27 bits
+for its azimuth), so that g.sigma = |g| |g_hat + u|/2 > 0.
 
-Batching without bias: candidates are processed in *waves*. A candidate is free when its lead
-does not appear in an earlier candidate of the step (as lead or partner) and, if it survives
-stage 1, neither does its partner. Free candidates are evaluated together (no particle collides
-twice in one wave; a stage-1 failure touches nobody); the others are deferred -- not dropped -- to
-the next wave or, without ``flush``, to the head of the next step, keeping their order. A
-deferred candidate is therefore evaluated on exactly the state the sequential per-pair loop
-:func:`collide_pairs_loop` would see, and a step gives the sequential result for the same random
-numbers for every step size.
+Random numbers: three doubles per event drawn for the whole step at once, behind the
+carried-over events. Row 0 gives the lead and u1 (i = floor(N U0), u1 = N U0 - i, a 36-bit
+uniform independent of i), row 1 the partner and u2 (the same split with N - 1 and a skip over
+i), row 2 the uniform a of sigma.
+
+Batching without bias: events are processed in *waves*. An event is free when its lead does not
+appear in an earlier event of the step (as lead or partner) and, if it makes a trial, neither
+does its partner. Free events are evaluated together (no particle collides twice in one wave);
+the others are deferred -- not dropped -- to the next wave or, without ``flush``, to the head of
+the next step, keeping their order. A deferred event is therefore evaluated on exactly the state
+the sequential per-pair loop :func:`kinetics_sym.dsmc.collisions_loop.collide_pairs_loop` would
+see, and a step gives the sequential result for the same random numbers for every step size
+(extra trials draw their partners when they are created, so the identity is exact as long as
+none is needed).
 
 State layout: one C-contiguous ``(k, N)`` float64 array ``X`` with component rows (v, w)
 (k = d_t for smooth particles, d_t + d_r for rough ones); ``np.take(X, idx, axis=1)`` gathers all
-components of a set of particles into a contiguous block in one call (measured as fast as a
-row gather from an (N, k) array, and the arithmetic then runs on contiguous rows).
+components of a set of particles into a contiguous block in one call.
 """
 from __future__ import annotations
 
@@ -55,11 +61,14 @@ import numpy as np
 __all__ = [
     "CollisionModel",
     "ParticleState",
-    "collide_pairs_loop",
+    "SIGMA_NORM",
     "collide_step",
-    "draw_candidates",
     "refresh_bound",
+    "sigma_from_uniform",
 ]
+
+#: beta_1 = int_{sigma.g_hat>0} (sigma.g_hat) d sigma = pi^((d-1)/2)/Gamma((d+1)/2)
+SIGMA_NORM = {2: 2.0, 3: math.pi}
 
 
 class CollisionModel:
@@ -105,7 +114,12 @@ class ParticleState:
     v_max : float
         Upper bound of max_i |v_i|, raised after every wave, recomputed exactly on refresh.
     pending : tuple or None
-        Candidates deferred to the head of the next step (see :func:`collide_step`).
+        Events deferred to the head of the next step (see :func:`collide_step`).
+    extra_trials : int
+        Trials added for leads faster than their event's speed scale (cumulative).
+    scale_fraction : float
+        Speed scale of new events = scale_fraction x v_max (1: the exact maximum; < 1 makes
+        every lead above the scale take extra trials, used by the tests of that path).
     """
 
     def __init__(self, v: np.ndarray, w: np.ndarray | None):
@@ -119,6 +133,8 @@ class ParticleState:
         self.speed = np.empty(self.N)
         self.stamp = np.zeros(self.N, dtype=np.int32)
         self.pending = None
+        self.extra_trials = 0
+        self.scale_fraction = 1.0
         self._scratch = _Scratch()
         refresh_bound(self)
 
@@ -132,7 +148,7 @@ class ParticleState:
 
     @property
     def bound(self) -> float:
-        """Rate bound B = 2 v_max of |v12.sigma| (simulation units)."""
+        """Pair bound B = 2 v_max of |v12| used for the time of an event (simulation units)."""
         return 2.0 * self.v_max
 
     def nbytes(self) -> int:
@@ -147,90 +163,90 @@ def refresh_bound(state: ParticleState) -> None:
     state.v_max = float(state.speed.max())
 
 
-def draw_candidates(rng: np.random.Generator, n: int, m: int, d_t: int, v_m: float):
-    """Draw m candidate events: lead i, partner j != i, t1 = u1 v_m, u2 and sigma angles.
-
-    One call ``rng.random((3, m))``; see the module docstring for the split of a double into an
-    index and an independent uniform. Returns ``(i, j, t1, u2, a)`` (``a``: sigma uniforms).
-    """
-    r = rng.random((3, m))
-    x = r[0]
-    x *= n
-    i = x.astype(np.intp)
-    if n & (n - 1) == 0:  # U0 n can round up to n only when n is a power of two
-        np.minimum(i, n - 1, out=i)
-    x -= i
-    x *= v_m
-    y = r[1]
-    y *= n - 1
-    j = y.astype(np.intp)
-    if (n - 1) & (n - 2) == 0:
-        np.minimum(j, n - 2, out=j)
-    y -= j
-    j += j >= i
-    return i, j, x, y, r[2]
-
-
 _Z_LEVELS = float(2 ** 26)
 
 
-def _sigma(a: np.ndarray, d_t: int) -> np.ndarray:
-    """Unit vectors (d_t, n) uniform on the half circle (HD) or hemisphere (HS), y >= 0.
+def sigma_from_uniform(g: np.ndarray, gn: np.ndarray, a: np.ndarray, d_t: int):
+    """Collision directions with law (g.sigma)/(beta_1 |g|) on g.sigma > 0, and g.sigma.
 
-    ``a`` holds one uniform per event. The pair test uses |v12.sigma| and the collision rule is
-    invariant under sigma -> -sigma (sigma is flipped so that sigma.v12 > 0), so a half-space of
-    directions samples the same collisions as the full circle/sphere, and phi in [0, pi) lets
-    sin(phi) = sqrt(1 - cos^2(phi)). HD: phi = pi a. HS: the 53-bit uniform is split into
-    k = floor(2^26 a) and f = 2^26 a - k (exactly independent, 26 and 27 bits); z is the midpoint
-    (2k + 1)/2^26 - 1 of one of 2^26 equal bins of [-1, 1] and phi = pi f.
+    Parameters
+    ----------
+    g : ndarray (d_t, n)
+        Relative velocities v_i - v_j.
+    gn : ndarray (n,)
+        |g| (> 0).
+    a : ndarray (n,)
+        One uniform in [0, 1) per pair (see the module docstring for its use).
+
+    Returns
+    -------
+    sigma : ndarray (d_t, n)
+        Unit vectors with sigma.g > 0.
+    vn : ndarray (n,)
+        sigma.g (> 0).
     """
     n = a.shape[0]
     sig = np.empty((d_t, n))
-    c, s_ = sig[0], sig[1]
     if d_t == 2:
-        np.multiply(a, math.pi, out=c)
-    else:
-        z = sig[2]
-        np.multiply(a, _Z_LEVELS, out=c)
-        np.floor(c, out=z)
-        c -= z
-        c *= math.pi
-        z *= 2.0 / _Z_LEVELS
-        z += 1.0 / _Z_LEVELS - 1.0
-    np.cos(c, out=c)
-    np.multiply(c, c, out=s_)
-    np.subtract(1.0, s_, out=s_)
-    np.sqrt(s_, out=s_)
-    if d_t == 3:
-        r = z * z
-        np.subtract(1.0, r, out=r)
-        np.sqrt(r, out=r)
-        sig[:2] *= r
-    return sig
+        s = a * 2.0
+        s -= 1.0
+        c = s * s
+        np.subtract(1.0, c, out=c)
+        np.sqrt(c, out=c)
+        cg, sg = c / gn, s / gn
+        np.multiply(cg, g[0], out=sig[0])
+        sig[0] -= sg * g[1]
+        np.multiply(cg, g[1], out=sig[1])
+        sig[1] += sg * g[0]
+        c *= gn
+        return sig, c
+    t = a * _Z_LEVELS
+    z = np.floor(t)
+    t -= z  # 27-bit azimuth fraction, independent of the 26-bit z bin
+    z *= 2.0 / _Z_LEVELS
+    z += 1.0 / _Z_LEVELS - 1.0
+    u = sig  # u uniform on the sphere, then h = g + |g| u = |g| (g_hat + u)
+    np.multiply(t, 2.0 * math.pi, out=u[0])
+    np.cos(u[0], out=u[0])
+    np.multiply(u[0], u[0], out=u[1])
+    np.subtract(1.0, u[1], out=u[1])
+    np.sqrt(u[1], out=u[1])
+    t -= 0.5
+    np.copysign(u[1], -t, out=u[1])  # sin(2 pi f) >= 0 iff f <= 1/2
+    np.multiply(z, z, out=u[2])
+    np.subtract(1.0, u[2], out=u[2])
+    np.sqrt(u[2], out=u[2])
+    u[:2] *= u[2]
+    u[2] = z
+    u *= gn
+    u += g
+    hn = np.sqrt(np.einsum("ij,ij->j", u, u))
+    bad = hn < 1e-8 * gn  # u = -g_hat (probability ~2^-50): use sigma = g_hat
+    if bad.any():
+        u[:, bad] = 2.0 * g[:, bad]
+        hn[bad] = 2.0 * gn[bad]
+    u /= hn
+    hn *= 0.5
+    return u, hn
 
 
 def _collide_block(model: CollisionModel, xi: np.ndarray, xj: np.ndarray, sig: np.ndarray,
                    vn: np.ndarray) -> None:
     """Apply the IRHS rule in place to gathered component blocks ``xi``, ``xj`` (k, n).
 
-    Pairs must be disjoint. ``vn`` = sigma.v12 (any sign); sigma (d_t, n) is flipped in place
-    where vn < 0 so that sigma.v12 > 0.
+    Pairs must be disjoint; ``vn`` = sigma.v12 > 0.
     """
     d_t = model.d_t
     a, b = model.abar, model.bbar
-    neg = vn < 0.0
-    np.negative(sig, out=sig, where=neg)
-    avn = np.abs(vn)
     v1, v2 = xi[:d_t], xj[:d_t]
     if model.smooth:
-        avn *= a
-        q = sig * avn
+        q = sig * (vn * a)
     else:
         g = v1 - v2
         w1, w2 = xi[d_t:], xj[d_t:]
         s12 = w1 + w2
         s12 *= 0.5
-        # q = (a - b) |vn| sigma + b (v12 - sigma x S12)
+        # q = (a - b) vn sigma + b (v12 - sigma x S12)
         if d_t == 2:
             s = s12[0]
             g[0] -= sig[1] * s
@@ -240,8 +256,7 @@ def _collide_block(model: CollisionModel, xi: np.ndarray, xj: np.ndarray, sig: n
             g[1] -= sig[2] * s12[0] - sig[0] * s12[2]
             g[2] -= sig[0] * s12[1] - sig[1] * s12[0]
         g *= b
-        avn *= a - b
-        q = sig * avn
+        q = sig * (vn * (a - b))
         q += g
         k = model.spin_factor
         if d_t == 2:
@@ -267,7 +282,7 @@ def _collide_block(model: CollisionModel, xi: np.ndarray, xj: np.ndarray, sig: n
 
 def _scatter(state: ParticleState, idx: np.ndarray, block: np.ndarray) -> None:
     X = state.X
-    for c in range(X.shape[0]):
+    for c in range(X.shape[0]):  # row by row: faster than X[:, idx] = block
         X[c][idx] = block[c]
 
 
@@ -277,10 +292,13 @@ def _speeds(block: np.ndarray, d_t: int) -> np.ndarray:
 
 
 def _collide(model: CollisionModel, state: ParticleState, ii, jj, sig, vn, v1=None, v2=None):
-    """Apply the rule to pairs (ii, jj) with sigma (d_t, n) and sigma.v12 = vn (tests)."""
+    """Apply the rule to pairs (ii, jj) with sigma (d_t, n) and sigma.v12 = vn of any sign."""
+    sig = np.array(sig, dtype=float)
+    vn = np.asarray(vn, dtype=float)
+    sig = np.where(vn < 0.0, -sig, sig)
     xi = np.take(state.X, ii, axis=1)
     xj = np.take(state.X, jj, axis=1)
-    _collide_block(model, xi, xj, np.array(sig, dtype=float), np.asarray(vn, dtype=float))
+    _collide_block(model, xi, xj, sig, np.abs(vn))
     _scatter(state, ii, xi)
     _scatter(state, jj, xj)
     s1, s2 = _speeds(xi, model.d_t), _speeds(xj, model.d_t)
@@ -303,27 +321,47 @@ class _Scratch:
             self.flat = np.empty(2 * self.cap, dtype=np.intp)
 
 
+def _partners(u: np.ndarray, lead: np.ndarray, n_p: int) -> np.ndarray:
+    """Partners j != lead, uniform in 0..N-1, from uniforms u."""
+    y = u * (n_p - 1)
+    j = y.astype(np.intp)
+    np.minimum(j, n_p - 2, out=j)
+    j += j >= lead
+    return j
+
+
+def _extra_events(rng, lead: np.ndarray, count: np.ndarray, n_p: int):
+    """Extra trials (lead, always passing, fresh partner, u2, sigma uniform, no own scale)."""
+    lead = np.repeat(lead, count)
+    r = rng.random((3, lead.size))
+    return (lead, _partners(r[0], lead, n_p), np.full(lead.size, -1.0), r[1], r[2],
+            np.full(lead.size, np.inf))
+
+
 def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Generator,
                  m: int, flush: bool = True) -> tuple[int, int]:
-    """Run one step of m new candidate events; returns (accepted collisions, bound violations).
+    """Run one step of m new events; returns (accepted collisions, bound violations).
 
-    The bound v_m = v_max is fixed for the events drawn in this step (the step lasts
-    M/(N Omega B/4) in time with B = 2 v_m). Deferred candidates are evaluated in further waves;
-    with ``flush=False`` only one wave is run and the deferred candidates are carried over to the
-    head of the next call (with their own bound), which preserves the sequential order and saves
-    the fixed cost of the small trailing waves. Call with ``flush=True`` (``m = 0`` is allowed)
-    before the velocities are touched by anything else (driving, rescaling, observables).
+    The speed scale v_m = v_max is fixed for the events drawn in this step (the step lasts
+    M/(N beta_1 B/2) in time with B = 2 v_m; engine). Deferred events are evaluated in further
+    waves; with ``flush=False`` only one wave is run when few are deferred, and they are carried
+    over to the head of the next call (with their own scale), which preserves the sequential
+    order and saves the fixed cost of the small trailing waves. Call with ``flush=True``
+    (``m = 0`` is allowed) before the velocities are touched by anything else (driving,
+    rescaling, observables).
     """
     d_t, n_p = model.d_t, state.N
-    vm = state.v_max
+    vm = state.v_max * state.scale_fraction
     pend, state.pending = state.pending, None
     n_old = 0 if pend is None else pend[0].size
     n_all = n_old + m
-    # new candidates are drawn behind the carried ones (no concatenation of the big arrays);
-    # three fills consume the stream exactly like rng.random((3, m)) in draw_candidates
+    # new events are drawn behind the carried ones (no concatenation of the big arrays)
     r = np.empty((3, n_all))
-    for row in r:
-        rng.random(out=row[n_old:])
+    if n_old:  # three fills consume the stream exactly like rng.random((3, m))
+        for row in r:
+            rng.random(out=row[n_old:])
+    else:
+        rng.random(out=r)
     i, j = np.empty(n_all, dtype=np.intp), np.empty(n_all, dtype=np.intp)
     t1, u2, ang = r[0], r[1], r[2]
     x, y = t1[n_old:], u2[n_old:]
@@ -340,16 +378,15 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         np.minimum(jn, n_p - 2, out=jn)
     y -= jn
     jn += jn >= i[n_old:]
-    bnd = None  # per-candidate bounds, built only when a speed may exceed one
-    pbnd = None
+    scl = None  # per-event speed scales, only when they differ
     if pend is not None:
-        i[:n_old], j[:n_old], t1[:n_old], u2[:n_old], ang[:n_old], pbnd = pend
+        i[:n_old], j[:n_old], t1[:n_old], u2[:n_old], ang[:n_old], pscl = pend
+        if (pscl != vm).any():
+            scl = np.full(n_all, vm)
+            scl[:n_old] = pscl
     scr = state._scratch
     accepted = violations = 0
     stamp, speed, X = state.stamp, state.speed, state.X
-    V, W, rough = X[:d_t], X[d_t:], X.shape[0] > d_t
-    full_rows = 0 < X.shape[0] - d_t < d_t
-    bmin = vm if pbnd is None else min(vm, float(pbnd.min()))
     while i.size:
         n = i.size
         scr.ensure(n)
@@ -361,13 +398,6 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         even = scr.even[:n]
         lead_free = stamp[i] == even
         si = speed[i]
-        # a speed can exceed a candidate's bound only once v_max has risen above it; counted
-        # once per candidate, when it is evaluated (its lead is free)
-        check = state.v_max > bmin
-        if check and bnd is None:
-            bnd = np.full(n, vm)
-            if pbnd is not None:
-                bnd[:n_old] = pbnd
         pas = t1 < si
         pas &= lead_free
         act = np.flatnonzero(pas)
@@ -377,40 +407,35 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         if not part_free.all():
             defer[act[~part_free]] = True
             act, ja = act[part_free], ja[part_free]
+        extra = None
         if act.size:
             ia = i[act]
-            sj = speed[ja]
             sia = si[act]
-            if check:  # some speed may exceed its bound: use min(|v|, bound), see docstring
-                ba = vm if bnd is None else bnd[act]
-                np.minimum(sj, ba, out=sj)
-                np.minimum(sia, ba, out=sia)
-            if full_rows:  # few rotational rows (HD): gather everything once
-                xa, xb = np.take(X, ia, axis=1), np.take(X, ja, axis=1)
-                vi, vj = xa[:d_t], xb[:d_t]
-            else:
-                vi = np.take(V, ia, axis=1)
-                vj = np.take(V, ja, axis=1)
-            sig = _sigma(ang[act], d_t)
-            g = vi - vj
-            g *= sig
-            vn = g.sum(axis=0)
-            sj += sia
-            avn = np.abs(vn)
-            if check:
-                violations += int(np.count_nonzero(avn > sj))
-            sj *= u2[act]
-            acc = np.flatnonzero(sj < avn)
+            smin = vm if scl is None else float(scl[act].min())
+            if state.v_max > smin:  # a lead may be faster than its event's scale
+                sa = vm if scl is None else scl[act]
+                over = np.flatnonzero(sia - t1[act] > sa)
+                if over.size:
+                    po = act[over]
+                    so = vm if scl is None else scl[po]
+                    cnt = np.ceil((sia[over] - t1[po]) / so).astype(np.intp) - 1
+                    extra = (po, cnt, _extra_events(rng, ia[over], cnt, n_p))
+                    state.extra_trials += int(cnt.sum())
+            xa, xb = np.take(X, ia, axis=1), np.take(X, ja, axis=1)  # all rows at once
+            g = xa[:d_t] - xb[:d_t]
+            gn = np.sqrt(np.einsum("ij,ij->j", g, g))
+            bnd = speed[ja]
+            bnd += sia
+            over = gn > bnd
+            if over.any():  # only round-off can get here (triangle inequality)
+                violations += int(np.count_nonzero(gn[over] > bnd[over] * (1.0 + 1e-12)))
+            bnd *= u2[act]
+            acc = np.flatnonzero(bnd < gn)
             if acc.size:
                 ia, ja = ia[acc], ja[acc]
-                if full_rows:
-                    xi, xj = xa[:, acc], xb[:, acc]
-                elif rough:  # angular velocities are gathered for accepted pairs only
-                    xi = np.concatenate((vi[:, acc], np.take(W, ia, axis=1)))
-                    xj = np.concatenate((vj[:, acc], np.take(W, ja, axis=1)))
-                else:
-                    xi, xj = vi[:, acc], vj[:, acc]
-                _collide_block(model, xi, xj, sig[:, acc], vn[acc])
+                xi, xj = np.take(xa, acc, axis=1), np.take(xb, acc, axis=1)
+                sig, vn = sigma_from_uniform(np.take(g, acc, axis=1), gn[acc], ang[act[acc]], d_t)
+                _collide_block(model, xi, xj, sig, vn)
                 _scatter(state, ia, xi)
                 _scatter(state, ja, xj)
                 s1, s2 = _speeds(xi, d_t), _speeds(xj, d_t)
@@ -419,91 +444,17 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
                 accepted += acc.size
                 top = max(float(s1.max()), float(s2.max()))
                 state.v_max = max(state.v_max, top)
-        if not defer.any():
+        if extra is None and not defer.any():
             break
         d = np.flatnonzero(defer)
-        i, j, t1, u2, ang = i[d], j[d], t1[d], u2[d], ang[d]
-        if bnd is not None:
-            bnd = bnd[d]
-        elif pbnd is not None:
-            bnd = np.full(d.size, vm)
-            old = d < n_old
-            bnd[old] = pbnd[d[old]]
-        pbnd, n_old = None, 0
+        cols = [i[d], j[d], t1[d], u2[d], ang[d], np.full(d.size, vm) if scl is None else scl[d]]
+        if extra is not None:  # extra trials sit right behind their parent event
+            po, cnt, ev = extra
+            pos = np.repeat(np.searchsorted(d, po), cnt)
+            cols = [np.insert(c, pos, e) for c, e in zip(cols, ev)]
+        i, j, t1, u2, ang, s_ = cols
+        scl = None if not (s_ != vm).any() else s_
         if not flush and i.size <= max(m, 1) // 4:
-            state.pending = (i, j, t1, u2, ang, np.full(d.size, vm) if bnd is None else bnd)
+            state.pending = (i, j, t1, u2, ang, s_)
             break
-    return accepted, violations
-
-
-def collide_pairs_loop(model: CollisionModel, state: ParticleState, rng: np.random.Generator,
-                       m: int) -> tuple[int, int]:
-    """Reference: the same step as :func:`collide_step` as a plain per-pair Python loop.
-
-    Consumes the same random numbers (:func:`draw_candidates`), processes candidates
-    sequentially and gives the same result up to round-off; used by the tests and as the
-    baseline of the speed-up benchmark.
-    """
-    d_t = model.d_t
-    vm = state.v_max
-    i, j, t1, u2, ang = draw_candidates(rng, state.N, m, d_t, vm)
-    a, b, k = model.abar, model.bbar, model.spin_factor
-    X, speed = state.X, state.speed
-    rough = not model.smooth
-    accepted = violations = 0
-    vmax = state.v_max
-    for c in range(m):
-        p, q_ = int(i[c]), int(j[c])
-        sp = speed[p]
-        if not t1[c] < sp:
-            continue
-        mp, mq = min(sp, vm), min(speed[q_], vm)
-        ac = float(ang[c])  # half circle / hemisphere, see _sigma
-        if d_t == 2:
-            cp = math.cos(math.pi * ac)
-            sg = [cp, math.sqrt(1.0 - cp * cp)]
-        else:
-            wz = ac * _Z_LEVELS
-            kz = math.floor(wz)
-            cp = math.cos(math.pi * (wz - kz))
-            z = kz * (2.0 / _Z_LEVELS) + (1.0 / _Z_LEVELS - 1.0)
-            r = math.sqrt(1.0 - z * z)
-            sg = [r * cp, r * math.sqrt(1.0 - cp * cp), z]
-        xp, xq = X[:, p], X[:, q_]
-        v12 = [xp[x] - xq[x] for x in range(d_t)]
-        vn = sum(sg[x] * v12[x] for x in range(d_t))
-        if abs(vn) > mp + mq:
-            violations += 1
-        if not u2[c] * (mp + mq) < abs(vn):
-            continue
-        if vn < 0:
-            sg = [-s for s in sg]
-            vn = -vn
-        if not rough:
-            qv = [a * vn * sg[x] for x in range(d_t)]
-        else:
-            nr = X.shape[0] - d_t
-            s12 = [0.5 * (xp[d_t + x] + xq[d_t + x]) for x in range(nr)]
-            if d_t == 2:
-                sxs = [sg[1] * s12[0], -sg[0] * s12[0]]
-            else:
-                sxs = [sg[1] * s12[2] - sg[2] * s12[1], sg[2] * s12[0] - sg[0] * s12[2],
-                       sg[0] * s12[1] - sg[1] * s12[0]]
-            qv = [a * vn * sg[x] + b * (v12[x] - vn * sg[x] - sxs[x]) for x in range(d_t)]
-            if d_t == 2:
-                sxq = [sg[0] * qv[1] - sg[1] * qv[0]]
-            else:
-                sxq = [sg[1] * qv[2] - sg[2] * qv[1], sg[2] * qv[0] - sg[0] * qv[2],
-                       sg[0] * qv[1] - sg[1] * qv[0]]
-            for x in range(nr):
-                xp[d_t + x] -= k * sxq[x]
-                xq[d_t + x] -= k * sxq[x]
-        for x in range(d_t):
-            xp[x] -= qv[x]
-            xq[x] += qv[x]
-        speed[p] = math.sqrt(sum(xp[x] ** 2 for x in range(d_t)))
-        speed[q_] = math.sqrt(sum(xq[x] ** 2 for x in range(d_t)))
-        vmax = max(vmax, speed[p], speed[q_])
-        accepted += 1
-    state.v_max = vmax
     return accepted, violations

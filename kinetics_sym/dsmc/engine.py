@@ -5,9 +5,11 @@ Time bookkeeping (thesis Sec. DSMC and Eq. ``s_variable``):
 * ``s`` = accepted collisions / N, counted exactly. In local equilibrium it equals the thesis
   s(t) = (1/2) int nu dt; each particle has undergone 2 s collisions on average.
 * ``t`` = nu_ref t in units of the collision frequency at the reference temperature (scene T_ref:
-  T_wn, T_b or the initial T). A step of M candidates with bound B lasts
-  Delta t = 4 M / (N Omega_dt n sigma^(d_t-1) B), since the majorant rate of each of the
-  N(N-1)/2 pairs is (Omega_dt/2) n sigma^(d_t-1) B / (N - 1) in the homogeneous Boltzmann limit.
+  T_wn, T_b or the initial T). A step of M events with pair bound B = 2 v_m lasts
+  Delta t = 2 M / (N beta_1 n sigma^(d_t-1) B), since the majorant rate of each of the
+  N(N-1)/2 pairs is beta_1 n sigma^(d_t-1) B / (N - 1) in the homogeneous Boltzmann limit
+  (beta_1 = int_{sigma.g>0} sigma.g_hat d sigma, :data:`collisions.SIGMA_NORM`; sigma is sampled
+  from its exact law, so only |g| <= B is thinned).
 
 In undriven phases velocities are rescaled to T = 1 every 0.5 in s (and at every record); the
 accumulated factor ``log_scale`` (sim velocity = e^log_scale x true velocity) is recorded, so
@@ -23,26 +25,31 @@ from dataclasses import asdict
 import numpy as np
 from scipy import special
 
-from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_step, refresh_bound
+from kinetics_sym.dsmc.collisions import (SIGMA_NORM, CollisionModel, ParticleState, collide_step,
+                                          refresh_bound)
 from kinetics_sym.dsmc.driving import apply_driving, driving_in_sim_units
 from kinetics_sym.dsmc.io import load_state
 from kinetics_sym.dsmc.observables import compute_observables, histogram_counts
 from kinetics_sym.dsmc.scene import Driving, Scene
 
-__all__ = ["Branch", "initial_velocities", "collision_frequency_constant", "solid_angle",
+__all__ = ["Branch", "initial_velocities", "collision_frequency_constant", "event_time_unit",
            "scene_json"]
 
 RESCALE_EVERY_S = 0.5
 
 
-def solid_angle(d: int) -> float:
-    """Omega_d = 2 pi^(d/2)/Gamma(d/2) (thesis Eq. ``solid_angle_dt``)."""
-    return float(2.0 * math.pi ** (d / 2) / special.gamma(d / 2))
-
-
 def collision_frequency_constant(d: int) -> float:
     """K_d = sqrt(2) pi^((d-1)/2)/Gamma(d/2) (thesis Eq. ``nuwn``)."""
     return float(math.sqrt(2.0) * math.pi ** ((d - 1) / 2) / special.gamma(d / 2))
+
+
+def event_time_unit(d: int, n: int) -> float:
+    """Time of one event times the pair bound B, in units of 1/nu_ref (module docstring).
+
+    Delta t nu_ref = 2 nu_ref/(N beta_1 n sigma^(d-1) B) with nu_ref = sqrt(2) K_d n sigma^(d-1)
+    v_th,ref and v_th,ref = sqrt(2) in simulation units (T_ref = 1, m = 1).
+    """
+    return float(2.0 * collision_frequency_constant(d) * math.sqrt(2.0) / (n * SIGMA_NORM[d]))
 
 
 def initial_velocities(scene: Scene, rng: np.random.Generator):
@@ -95,7 +102,8 @@ class Branch:
     ----------
     scene : Scene
     rng : numpy.random.Generator
-        PCG64 generator of this replica/branch (from ``SeedSequence.spawn``).
+        SFC64 generator of this replica/branch (from ``SeedSequence.spawn``; SFC64 is the
+        fastest NumPy bit generator here, 3.8 vs 4.8 ns per double for PCG64).
     phases : list of (Driving, dict)
         Each phase: its driving (scene units) and ``{"until_t": ..}`` or ``{"until_s": ..}``;
         a phase with ``"record": False`` is a preparation (no records) after which s and t restart
@@ -126,8 +134,7 @@ class Branch:
         self.finished = False
         self.quench_state: dict = {}
         d = scene.d_t
-        self._dt_unit = float(4.0 * collision_frequency_constant(d) * math.sqrt(2.0)
-                              / (n * solid_angle(d)))
+        self._dt_unit = event_time_unit(d, n)
 
     # ----------------------------------------------------------------------------- time
     @property
@@ -196,7 +203,9 @@ class Branch:
         scale = math.exp(self.log_scale)
         bound = st.bound
         dt_c = self._dt_unit * scale / bound
-        m = max(1, int(math.ceil(0.5 * sc.collision_prob * sc.N / self.acc_ratio)))
+        # driven: a time step of the splitting; free: only a batch (exact at any size)
+        prob = sc.collision_prob if driven else sc.batch_prob
+        m = max(1, int(math.ceil(0.5 * prob * sc.N / self.acc_ratio)))
         if t_target is not None:
             m = max(1, min(m, int(math.ceil((t_target - self.t) / dt_c))))
         acc, viol = collide_step(self.model, st, self.rng, m, flush=driven)
@@ -288,6 +297,7 @@ class Branch:
             "acc_ratio", "phase", "n_records", "records", "rescalings", "wall", "finished",
             "quench_state", "label")}
         meta["v_max"] = self.state.v_max
+        meta["extra_trials"] = self.state.extra_trials
         meta["rng"] = self.rng.bit_generator.state
         meta["hist"] = {k: np.asarray(c).tolist() for k, c in self.hist.items()}
         meta["hist_final"] = {k: np.asarray(c).tolist() for k, c in self.hist_final.items()}
@@ -302,6 +312,7 @@ class Branch:
             setattr(self, k, meta[k])
         self.rescalings = [tuple(x) for x in meta["rescalings"]]
         self.state.v_max = meta["v_max"]
+        self.state.extra_trials = meta.get("extra_trials", 0)
         self.rng.bit_generator.state = meta["rng"]
         self.hist = {k: np.asarray(c) for k, c in meta["hist"].items()}
         self.hist_final = {k: np.asarray(c) for k, c in meta["hist_final"].items()}

@@ -155,7 +155,7 @@ def _run_replica(scene: Scene, r: int, out: str, resume: bool, progress: bool = 
     try:
         while bi < len(labels):
             if current is None:
-                current = Branch(scene, np.random.Generator(np.random.PCG64(seqs[bi])),
+                current = Branch(scene, np.random.Generator(np.random.SFC64(seqs[bi])),
                                  phases_for(scene, labels[bi] or None), labels[bi])
             current.run(on_record=on_record, should_checkpoint=maybe_save)
             _, meta = current.to_checkpoint()
@@ -178,15 +178,13 @@ def _run_replica(scene: Scene, r: int, out: str, resume: bool, progress: bool = 
 def _init_branch(br: Branch, scene: Scene, seq, label: str) -> None:
     """Build a Branch skeleton without drawing the initial state (it is restored)."""
     from kinetics_sym.dsmc.collisions import CollisionModel
-    from kinetics_sym.dsmc.engine import collision_frequency_constant, solid_angle
+    from kinetics_sym.dsmc.engine import event_time_unit
 
     br.scene, br.label = scene, label
-    br.rng = np.random.Generator(np.random.PCG64(seq))
+    br.rng = np.random.Generator(np.random.SFC64(seq))
     br.phases = phases_for(scene, label or None)
     br.model = CollisionModel(scene.d_t, scene.d_r, scene.alpha, scene.beta, scene.kappa)
-    d = scene.d_t
-    br._dt_unit = float(4.0 * collision_frequency_constant(d) * math.sqrt(2.0)
-                        / (scene.N * solid_angle(d)))
+    br._dt_unit = event_time_unit(scene.d_t, scene.N)
 
 
 def _expected_records(scene: Scene) -> int:
@@ -330,6 +328,7 @@ def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
         "collisions_per_second_per_core": n_acc / cpu if cpu > 0 else float("nan"),
         "wall_time_s": wall,
         "bound_violations": int(sum(b["violations"] for b in branches)),
+        "extra_trials": int(sum(b.get("extra_trials", 0) for b in branches)),
         "accepted_collisions": int(n_acc),
         "candidate_pairs": int(n_cand),
         "acceptance_ratio": n_acc / n_cand if n_cand else float("nan"),

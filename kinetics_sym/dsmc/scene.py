@@ -72,6 +72,7 @@ class Scene:
     replicas: int = 1
     workers: int | None = None
     collision_prob: float = 0.02
+    batch_prob: float = 0.05
     record: list = field(default_factory=lambda: ["T", "theta", "a20", "a02", "a11"])
     every: float | None = 0.5
     every_t: float | None = None
@@ -212,6 +213,7 @@ def parse_scene(raw: dict, source: str | None = None) -> Scene:
     sc.replicas = _int("replicas", run.get("replicas", 1))
     sc.workers = None if run.get("workers") is None else _int("replicas", run["workers"])
     sc.collision_prob = check_param("collision_prob", run.get("collision_prob", 0.02))
+    sc.batch_prob = check_param("batch_prob", run.get("batch_prob", 0.05))
     cpp, tim = run.get("collisions_per_particle"), run.get("time")
     if (cpp is None) == (tim is None):
         raise ValueError("give exactly one of run.collisions_per_particle or run.time")
