@@ -1,5 +1,7 @@
 """``kinetics-sym eval QUANTITY --dims {HD,HS} --alpha A --beta B --kappa K [--theta T] [--X X]``.
 
+Optional quantity parameters: ``--variant`` (Sonine quantities), ``--tail-model`` (gamma_w).
+
 Evaluates a named quantity of the numeric registry (:func:`kinetics_sym.numeric.evaluate`).
 """
 from __future__ import annotations
@@ -23,6 +25,8 @@ def register(subparsers) -> None:
     for name in _PARAMS:
         p.add_argument(f"--{name}", metavar=name[0].upper() if name != "X" else "X")
     p.add_argument("--variant", help="linearisation variant (Sonine quantities only)")
+    p.add_argument("--tail-model", dest="tail_model",
+                   help="gamma_w closure: loss (default) or loss_gain")
     p.add_argument("--json", action="store_true", help="print a JSON record")
     p.set_defaults(func=run)
 
@@ -34,6 +38,8 @@ def run(args) -> int:
     params = {k: v for k, v in params.items() if v is not None}
     if getattr(args, "variant", None):
         params["variant"] = args.variant
+    if getattr(args, "tail_model", None):
+        params["tail_model"] = args.tail_model
     value = evaluate(args.quantity, args.dims, approx=args.approx, **params)
     emit(args.quantity, float(value), {"dims": args.dims, "approx": args.approx, **params},
          args.json)
