@@ -50,9 +50,10 @@ CSV = ROOT / "tables" / "hcs_dsmc_validation.csv"
 TEX = ROOT / "tables" / "hcs_dsmc_validation.tex"
 FIG = ROOT / "docs" / "figures" / "hcs_validation.png"
 FIG_TAILS = ROOT / "docs" / "figures" / "tails.png"
-#: run parameters of the stored results (N, replicas, s_max, s_from, collision_prob)
-FULL = {"N": 100000, "replicas": 3, "s_max": 20.0, "s_from": 8.0, "collision_prob": 0.02}
-QUICK = {"N": 20000, "replicas": 2, "s_max": 6.0, "s_from": 3.0, "collision_prob": 0.05}
+#: run parameters of the stored results (N, replicas, s_max, s_from, batch_prob, workers)
+FULL = {"N": 100000, "replicas": 4, "s_max": 20.0, "s_from": 8.0, "batch_prob": 0.05,
+        "workers": 2}
+QUICK = {"N": 20000, "replicas": 2, "s_max": 6.0, "s_from": 3.0, "batch_prob": 0.05}
 
 
 def run_for(beta: float, base: dict) -> dict:
@@ -87,7 +88,7 @@ def scene_for(dims: str, alpha: float, beta: float, run: dict, seed: int = 11):
         "initial": {"type": "maxwellian", "T": 1.0, "theta": theta0},
         "run": {"N": run["N"], "collisions_per_particle": run["s_max"], "seed": seed,
                 "replicas": run["replicas"], "workers": run.get("workers", 1),
-                "collision_prob": run["collision_prob"], "checkpoint_every": 1e9},
+                "batch_prob": run["batch_prob"], "checkpoint_every": 1e9},
         "observables": {"record": record, "every": 0.5, "steady_from": run["s_from"]},
     })
 
@@ -109,7 +110,8 @@ def run_point(dims: str, alpha: float, beta: float, run: dict, workdir: Path, se
                       for k, v in summary["steady"].items()},
            "wall_time_s": round(summary["wall_time_s"], 2),
            "collisions_per_second": round(summary["collisions_per_second"]),
-           "bound_violations": summary["bound_violations"], "hist": {}}
+           "bound_violations": summary["bound_violations"],
+           "extra_trials": summary.get("extra_trials", 0), "hist": {}}
     for name, g in hist.groupby("quantity"):
         rec["hist"][name] = {"lo": [_round(x) for x in g.bin_lo], "hi": [_round(x) for x in g.bin_hi],
                              "pdf": [_round(x) for x in g.pdf_steady],

@@ -24,7 +24,7 @@ def _hcs_dsmc(dims, alpha, beta, kappa, N, replicas, s_max, s_from, out, theta0=
         "collisions": {"alpha": alpha, "beta": beta},
         "initial": {"type": "maxwellian", "T": 1.0, "theta": theta0},
         "run": {"N": N, "collisions_per_particle": s_max, "seed": seed, "replicas": replicas,
-                "workers": 1, "collision_prob": 0.05},
+                "workers": 1, "batch_prob": 0.05},
         "observables": {"record": record, "every": 0.25, "steady_from": s_from}})
     return run_scene(scene, out, progress=False)["steady"]
 

@@ -251,7 +251,7 @@ def _w_slope(dims, a, b, N, replicas, s_max, s_from, window, seed=1, tmp=None):
     from kinetics_sym.dsmc import run_scene
 
     run = {"N": N, "replicas": replicas, "s_max": s_max, "s_from": s_from,
-           "collision_prob": 0.05, "workers": 1}
+           "batch_prob": 0.05, "workers": 1}
     run_scene(v.scene_for(dims, a, b, run, seed=seed), tmp, progress=False)
     h = pd.read_csv(Path(tmp) / "histograms.csv")
     h = h[h.quantity == "hist_w"]
