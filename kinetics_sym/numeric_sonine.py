@@ -4,16 +4,17 @@ Registers, under ``approx="sonine"`` in :data:`kinetics_sym.numeric.QUANTITIES`:
 ``theta_hcs``, ``a20_hcs``, ``a02_hcs``, ``a11_hcs``, ``a00_1_hcs`` (spheres only) for rough
 particles, and ``a2_hcs``, ``a3_hcs`` for smooth particles (``dims`` HD | HS meaning d_t = 2 | 3).
 
-Rough HCS, variant ``"linear"`` (default; see :mod:`kinetics_sym.derive.rough_sonine` for why): at
-fixed theta the cumulant right-hand sides of the
-generated ODEs are affine in the cumulants, so a(theta) is one small linear solve; theta is then
-the root of d ln theta/ds = 0 (xi_t* = xi_r* with Sonine-corrected rates), found by bracketing
-around the Maxwellian-approximation theta and ``scipy.optimize.brentq``. The ``"nonlinear"``
-variant solves the full system
-with ``scipy.optimize.fsolve`` from the Maxwellian point (theta_MA, 0, ...), falling back to the
-linear fixed point as the start. The homogeneous
-linear stability is the spectrum of the Jacobian of the full ODE system at the fixed point
-(central differences of the generated right-hand sides, step 1e-6 relative).
+Rough HCS (first-order Sonine truncation of Article 5), variant ``"linear"`` (default; see
+:mod:`kinetics_sym.derive.rough_sonine` for why): at fixed theta the cumulant right-hand sides
+of the generated ODEs are affine in the cumulants, so a(theta) is one small linear solve; theta
+is the root of d ln theta/ds = 0 (xi_t* = xi_r* with Sonine-corrected rates) closest to the
+Maxwellian-approximation theta. :mod:`kinetics_sym.numeric_sonine_root` does this vectorised
+over parameter arrays, from one call of each generated right-hand side per call (a few ms per
+scalar call, ~0.2 ms per point in arrays; docs/benchmarks.md). The ``"nonlinear"`` variant solves the full system per point with
+``scipy.optimize.fsolve`` from the Maxwellian point (theta_MA, 0, ...), falling back to the
+linear fixed point as the start. The homogeneous linear stability (:func:`hcs_state` only) is the
+spectrum of the Jacobian of the full ODE system at the fixed point (central differences of the
+generated right-hand sides, step 1e-6 relative).
 
 >>> round(a2_hcs("HS", alpha=1.0), 12)
 0.0
@@ -29,13 +30,29 @@ import warnings
 import numpy as np
 
 from kinetics_sym.model import check_param, get_dims
-from kinetics_sym.numeric import register_quantity, theta_hcs as theta_hcs_ma
-from kinetics_sym.numeric import xi_r as xi_r_ma, xi_t as xi_t_ma
+from kinetics_sym.numeric import register_quantity
+from kinetics_sym.numeric import theta_hcs as theta_hcs_ma
+from kinetics_sym.numeric import xi_r as xi_r_ma
+from kinetics_sym.numeric import xi_t as xi_t_ma
+from kinetics_sym.numeric_sonine_root import linear_fixed_point, rhs_functions
 
-__all__ = ["SMOOTH_VARIANTS", "ROUGH_VARIANTS", "SonineBreakdownWarning", "BREAKDOWN_LIMIT",
-           "cumulant_names", "rhs", "hcs_state",
-           "a2_hcs", "a3_hcs", "theta_hcs", "a20_hcs", "a02_hcs", "a11_hcs", "a00_1_hcs",
-           "evolve"]
+__all__ = [
+    "BREAKDOWN_LIMIT",
+    "ROUGH_VARIANTS",
+    "SMOOTH_VARIANTS",
+    "SonineBreakdownWarning",
+    "a00_1_hcs",
+    "a02_hcs",
+    "a2_hcs",
+    "a3_hcs",
+    "a11_hcs",
+    "a20_hcs",
+    "cumulant_names",
+    "evolve",
+    "hcs_state",
+    "rhs",
+    "theta_hcs",
+]
 
 SMOOTH_VARIANTS = ("linear", "linear_a2", "quadratic_a2")
 ROUGH_VARIANTS = ("nonlinear", "linear")
@@ -101,69 +118,28 @@ def a3_hcs(dims: str, *, alpha, variant: str = "linear"):
 
 # --------------------------------------------------------------------------- rough
 def rhs(dims: str, state, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
-    """Right-hand side d/ds of (theta, a20, a02, a11[, a00_1]) of the rough Sonine ODEs."""
+    """Right-hand side d/ds of (theta, a20, a02, a11[, a00_1]) of the rough Sonine ODEs.
+
+    ``state`` is a sequence or array of shape (1 + n, ...): one call per generated function,
+    broadcast over the trailing axes and over array parameters. Returns shape (1 + n, ...).
+    """
     _check(variant, ROUGH_VARIANTS)
-    d = get_dims(dims).name
-    g = _gen()
-    names = ("theta",) + cumulant_names(d)
-    state = [float(x) for x in state]
-    return np.array([float(getattr(g, f"rhs_{variant}_{d}_{n}")(alpha, beta, kappa, *state))
-                     for n in names])
-
-
-def _cumulants_at(d, theta, alpha, beta, kappa):
-    n = len(cumulant_names(d))
-    base = rhs(d, [theta] + [0.0] * n, alpha=alpha, beta=beta, kappa=kappa,
-               variant="linear")[1:]
-    cols = []
-    for j in range(n):
-        e = [0.0] * n
-        e[j] = 1.0
-        cols.append(rhs(d, [theta] + e, alpha=alpha, beta=beta, kappa=kappa,
-                        variant="linear")[1:] - base)
-    return np.linalg.solve(np.array(cols).T, -base)
-
-
-def _balance(d, theta, alpha, beta, kappa):
-    a = _cumulants_at(d, theta, alpha, beta, kappa)
-    return rhs(d, [theta, *a], alpha=alpha, beta=beta, kappa=kappa, variant="linear")[0] / theta
+    funcs = rhs_functions(get_dims(dims).name, variant)
+    y = np.asarray(state, dtype=float)
+    if y.shape[:1] != (len(funcs),):
+        raise ValueError(f"state has {y.shape[:1]} entries; allowed: {len(funcs)} "
+                         f"(theta, {', '.join(cumulant_names(dims))})")
+    return np.stack(np.broadcast_arrays(*(f(alpha, beta, kappa, *y) for f in funcs)))
 
 
 def _jacobian(d, x, alpha, beta, kappa, variant):
-    n = len(x)
-    jac = np.empty((n, n))
-    for j in range(n):
-        h = 1e-6 * max(abs(x[j]), 1.0)
-        xp, xm = np.array(x, float), np.array(x, float)
-        xp[j] += h
-        xm[j] -= h
-        jac[:, j] = (rhs(d, xp, alpha=alpha, beta=beta, kappa=kappa, variant=variant)
-                     - rhs(d, xm, alpha=alpha, beta=beta, kappa=kappa, variant=variant)) / (2 * h)
-    return jac
-
-
-def _theta_root(d, th_ma, a, b, k):
-    """Root of the theta balance closest (in log theta) to theta_MA.
-
-    a(theta) has poles where the cumulant system is singular; sign changes across a pole are
-    rejected by requiring a small residual at the bracketed root.
-    """
-    from scipy.optimize import brentq
-
-    grid = th_ma * np.logspace(-1.5, 1.5, 121)
-    vals = np.array([_balance(d, t, a, b, k) for t in grid])
-    roots = []
-    for i in range(len(grid) - 1):
-        if np.isfinite(vals[i]) and np.isfinite(vals[i + 1]) and vals[i] * vals[i + 1] <= 0:
-            t = brentq(lambda x: _balance(d, x, a, b, k), grid[i], grid[i + 1], xtol=1e-14,
-                       rtol=1e-13)
-            scale = max(abs(vals[i]), abs(vals[i + 1]), 1e-300)
-            if abs(_balance(d, t, a, b, k)) <= 1e-6 * scale + 1e-12:
-                roots.append(t)
-    if not roots:
-        raise ValueError(f"no Sonine HCS theta found near theta_MA={th_ma:.6g} for "
-                         f"alpha={a}, beta={b}, kappa={k}")
-    return min(roots, key=lambda t: abs(np.log(t / th_ma)))
+    """Central differences (step 1e-6 relative) of :func:`rhs` at x, all columns in one call."""
+    x = np.asarray(x, dtype=float)
+    h = 1e-6 * np.maximum(np.abs(x), 1.0)
+    steps = np.diag(h)
+    r = rhs(d, np.concatenate([x[:, None] + steps, x[:, None] - steps], axis=1),
+            alpha=alpha, beta=beta, kappa=kappa, variant=variant)
+    return (r[:, :x.size] - r[:, x.size:]) / (2 * h)
 
 
 class SonineBreakdownWarning(UserWarning):
@@ -175,53 +151,88 @@ class SonineBreakdownWarning(UserWarning):
 BREAKDOWN_LIMIT = 1.0
 
 
+def _params(alpha, beta, kappa):
+    """Validated, broadcast 1-D (alpha, beta, kappa) and their common shape; beta = -1 raises."""
+    arrs = np.broadcast_arrays(*(np.asarray(check_param(n, v), float) for n, v in
+                                 (("alpha", alpha), ("beta", beta), ("kappa", kappa))))
+    if np.any(arrs[1] == -1.0):
+        raise ValueError("beta=-1.0 is not allowed for the rough HCS (smooth particles: "
+                         "theta -> inf); allowed range: (-1, 1]; use a2_hcs / a3_hcs")
+    return tuple(x.ravel() for x in arrs), arrs[0].shape
+
+
+def _states(d, a, b, k, variant):
+    """HCS states x (P, 1 + n) = (theta, cumulants) and theta_MA (P,) for 1-D parameters.
+
+    Linear variant: :func:`~kinetics_sym.numeric_sonine_root.linear_fixed_point`, vectorised.
+    Nonlinear variant: ``fsolve`` per point from (theta_MA, 0, ...), then from the linear point.
+    """
+    one = (lambda v: float(v[0])) if a.size == 1 else (lambda v: v)   # scalar fast path
+    th_ma = np.asarray(theta_hcs_ma(d, alpha=one(a), beta=one(b), kappa=one(k)),
+                       dtype=float).reshape(a.shape)
+    x = np.zeros((a.size, 1 + len(cumulant_names(d))))
+    x[:, 0] = 1.0
+    rough = ~((a == 1.0) & (b == 1.0))     # Pidduck: Maxwellian at equipartition, exactly
+    if rough.any():
+        theta, cums = linear_fixed_point(d, a[rough], b[rough], k[rough], th_ma[rough])
+        x[rough, 0], x[rough, 1:] = theta, cums
+    if variant == "nonlinear":
+        from scipy.optimize import fsolve
+
+        for i in np.nonzero(rough)[0]:
+            def g(y, i=i):
+                return rhs(d, y, alpha=a[i], beta=b[i], kappa=k[i], variant=variant)
+            for start in (np.r_[th_ma[i], np.zeros(x.shape[1] - 1)], x[i].copy()):
+                y, _, ier, _ = fsolve(g, start, xtol=1e-13, full_output=True)
+                if ier == 1 and y[0] > 0:
+                    x[i] = y
+                    break
+            else:
+                raise ValueError(f"no Sonine HCS fixed point (nonlinear variant) for "
+                                 f"alpha={float(a[i])}, beta={float(b[i])}, "
+                                 f"kappa={float(k[i])}")
+    return x, th_ma
+
+
+def _warn_breakdown(d, x, a, b, k, stacklevel):
+    """One SonineBreakdownWarning per call if some point has a cumulant |a| > BREAKDOWN_LIMIT."""
+    names = cumulant_names(d)
+    cums = np.abs(x[:, 1:])
+    bad = np.nonzero((cums > BREAKDOWN_LIMIT).any(axis=1))[0]
+    if not bad.size:
+        return
+    i = bad[0]
+    j = int(np.argmax(cums[i]))
+    where = f"alpha={float(a[i])}, beta={float(b[i])}, kappa={float(k[i])}"
+    what = f"{names[j]}={x[i, 1 + j]:.3g} (|a| > {BREAKDOWN_LIMIT})"
+    if a.size == 1:
+        head = f"Sonine HCS at dims={d}, {where} has {what}"
+    else:
+        head = (f"Sonine HCS at dims={d}: {bad.size} of {a.size} points have a cumulant with "
+                f"|a| > {BREAKDOWN_LIMIT} (first: {where}, {what})")
+    warnings.warn(head + ": the first-order truncation has broken down; see docs/validation.md",
+                  SonineBreakdownWarning, stacklevel=stacklevel + 1)
+
+
 def hcs_state(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH) -> dict:
     """HCS fixed point of the rough Sonine ODEs and its homogeneous stability (scalars).
 
     Returns {"theta", "a20", "a02", "a11"[, "a00_1"], "theta_ma", "eigenvalues",
     "max_re_eig"}; the fixed point is linearly stable when max_re_eig < 0. Smooth particles
-    (beta = -1) have no finite rough HCS: use :func:`a2_hcs`.
+    (beta = -1) have no finite rough HCS: use :func:`a2_hcs`. For the fixed point alone (and
+    arrays of parameters) use :func:`theta_hcs`, :func:`a20_hcs`, ...: they skip the Jacobian.
     """
-    from scipy.optimize import fsolve
-
     _check(variant, ROUGH_VARIANTS)
     d = get_dims(dims).name
-    a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
-    if b == -1.0:
-        raise ValueError("beta=-1.0 is not allowed for the rough HCS (smooth particles: "
-                         "theta -> inf); allowed range: (-1, 1]; use a2_hcs / a3_hcs")
-    th_ma = float(theta_hcs_ma(d, alpha=a, beta=b, kappa=k))
-    names = cumulant_names(d)
-    if a == 1.0 and b == 1.0:
-        theta, cums = 1.0, np.zeros(len(names))
-    else:
-        theta = _theta_root(d, th_ma, a, b, k)
-        cums = _cumulants_at(d, theta, a, b, k)
-    x = np.array([theta, *cums])
-    if variant == "nonlinear" and not (a == 1.0 and b == 1.0):
-        def g(y):
-            return rhs(d, y, alpha=a, beta=b, kappa=k, variant=variant)
-        best = None
-        for start in (np.array([th_ma] + [0.0] * len(names)), x):
-            y, info, ier, _ = fsolve(g, start, xtol=1e-13, full_output=True)
-            if ier == 1 and y[0] > 0 and (best is None or
-                                          abs(np.log(y[0] / th_ma)) < abs(np.log(best[0] / th_ma))):
-                best = y
-            if best is not None:
-                break
-        if best is None:
-            raise ValueError(f"no Sonine HCS fixed point (nonlinear variant) for alpha={a}, "
-                             f"beta={b}, kappa={k}")
-        x = best
-    eig = np.linalg.eigvals(_jacobian(d, x, a, b, k, variant))
-    out = {"theta": float(x[0]), **{n: float(v) for n, v in zip(names, x[1:])},
-           "theta_ma": th_ma, "eigenvalues": eig, "max_re_eig": float(np.max(eig.real))}
-    worst = max(names, key=lambda n: abs(out[n]))
-    if abs(out[worst]) > BREAKDOWN_LIMIT:
-        warnings.warn(f"Sonine HCS at dims={d}, alpha={a}, beta={b}, kappa={k} has "
-                      f"{worst}={out[worst]:.3g} (|a| > {BREAKDOWN_LIMIT}): the first-order "
-                      "truncation has broken down; see docs/validation.md",
-                      SonineBreakdownWarning, stacklevel=2)
+    (a, b, k), shape = _params(alpha, beta, kappa)
+    if a.size != 1:
+        raise ValueError(f"hcs_state takes scalar parameters, got shape {shape}; allowed: "
+                         "floats (use theta_hcs, a20_hcs, ... for arrays)")
+    x, th_ma = _states(d, a, b, k, variant)
+    eig = np.linalg.eigvals(_jacobian(d, x[0], a[0], b[0], k[0], variant))
+    out = {"theta": float(x[0, 0]), **{n: float(v) for n, v in zip(cumulant_names(d), x[0, 1:])},
+           "theta_ma": float(th_ma[0]), "eigenvalues": eig, "max_re_eig": float(np.max(eig.real))}
+    _warn_breakdown(d, x, a, b, k, stacklevel=2)
     return out
 
 
@@ -230,11 +241,12 @@ def _rough(dims, name, alpha, beta, kappa, variant=DEFAULT_ROUGH):
     if name == "a00_1" and d != "HS":
         raise ValueError(f"a00_1_hcs is not allowed for dims={dims!r} (c.w = 0 for disks); "
                          "allowed values: HS")
-    arrs = np.broadcast_arrays(*(np.asarray(check_param(n, v), float) for n, v in
-                                 (("alpha", alpha), ("beta", beta), ("kappa", kappa))))
-    out = np.vectorize(lambda a, b, k: hcs_state(d, alpha=a, beta=b, kappa=k,
-                                                 variant=variant)[name], otypes=[float])(*arrs)
-    return float(out) if np.ndim(out) == 0 else out
+    _check(variant, ROUGH_VARIANTS)
+    (a, b, k), shape = _params(alpha, beta, kappa)
+    x, _ = _states(d, a, b, k, variant)
+    _warn_breakdown(d, x, a, b, k, stacklevel=3)
+    out = x[:, (("theta",) + cumulant_names(d)).index(name)].reshape(shape)
+    return float(out) if out.ndim == 0 else out
 
 
 @register_quantity("theta_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
