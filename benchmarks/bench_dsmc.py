@@ -2,7 +2,7 @@
 
 Run ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dsmc.py [--quick]``; prints Markdown tables
 for docs/benchmarks.md. Setup: free cooling, alpha = 0.9, kappa = 0.4, N = 1e5, one process (one
-core), at the scene's default per-step collision probability (``run.collision_prob``). Every
+core), at the scene defaults (``run.batch_prob`` batches in free cooling). Every
 figure is a median over repetitions; each repetition runs the engine and then the plain per-pair
 Python loop of the same algorithm (:func:`kinetics_sym.dsmc.collisions_loop.collide_pairs_loop`) on
 the engine's final state, so that the speed-up is a ratio measured under the same machine load.
