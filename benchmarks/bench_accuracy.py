@@ -21,7 +21,7 @@ from kinetics_sym.cli.accuracy_cmd import format_table
 
 POINTS = [("HD", 0.5, 0.9, 0.0), ("HD", 0.5, 0.7, 0.5), ("HD", 0.5, 0.5, 0.0),
           ("HS", 0.4, 0.9, 0.0), ("HS", 0.4, 0.7, 0.5), ("HS", 0.4, 0.5, 0.0)]
-# alpha = 0.5, beta = 0 is kept on purpose: the Sonine solver finds no fixed point there
+# alpha = 0.5, beta = 0 is kept on purpose: the Sonine truncation breaks down there (a02 ~ 1-2)
 
 
 def _uptime() -> str:
@@ -99,15 +99,16 @@ For each homogeneous cooling state (HCS) point the table gives the temperature r
 
 * **MA**: the Maxwellian approximation, `evaluate("theta_hcs", ..., approx="ma")` (closed form;
   a20 = 0 by construction, so its a20 error is |a20_ref|);
-* **Sonine**: `evaluate("theta_hcs"/"a20_hcs", ..., approx="sonine")` (default `nonlinear`
-  variant: a root search of the linearised theta balance, then a nonlinear solve; where it
-  finds no fixed point the row is "-" and the time is that of the failed attempt);
+* **Sonine**: `evaluate("theta_hcs"/"a20_hcs", ..., approx="sonine")` (default `linear`
+  variant: the vectorised fixed point of the linearised moment equations,
+  `kinetics_sym.numeric_sonine_root`; where it finds no fixed point the row is "-" and the
+  time is that of the failed attempt);
 * **DSMC N=...**: one short run per size (1 replica, seed 1, Maxwellian start at the MA theta
   like the reference runs, 15 collisions per particle, averaged over s = 8..15; the ± is its
   batch-means SEM, which ignores any remaining relaxation drift).
 
 Errors are |value - reference| against the long DSMC result of `tables/hcs_dsmc_validation.csv`
-(N = 1e5 x 3 replicas, s = 8..20); the reference SEM is quoted with each table, so an error
+(N = 1e5 x 4 replicas, s = 8..20); the reference SEM is quoted with each table, so an error
 below about twice that SEM is not resolved. Wall time per evaluation: median of repeated
 `time.perf_counter` timings after one warm-up call for MA and Sonine (the Sonine a20 needs one
 more solve of the same cost, not included), and one timed `run_scene` call for each DSMC size
@@ -116,11 +117,11 @@ and does not fall monotonically with N in every row: one seed, one run.
 
 Caveats. The reference is itself DSMC (same engine, N = 1e5): a DSMC row's error measures its
 noise, finite-N and short-window effects relative to a larger run, not an error against the
-Boltzmann equation; at N = 1e5 it is a consistency check. The Sonine time is that of the
-package's generic solver (a 121-point scan of the theta balance plus root polishing, about
-a thousand generated-RHS calls), not of the bare closed-form expressions; on this machine it
-costs more than a short DSMC run at N = 1000, and at alpha = 0.5, beta = 0 it finds no fixed
-point at all.
+Boltzmann equation; at N = 1e5 it is a consistency check. The Sonine time is that of one
+scalar call: one call of each generated right-hand side on 5 theta nodes (the right-hand sides
+are Laurent polynomials in theta of degree -2..2), a 121-point scan of the theta balance and a
+vectorised root refinement. At alpha = 0.5, beta = 0 the Sonine fixed point exists but the
+truncation has broken down (a02 of order one; `SonineBreakdownWarning`).
 
 ## Machine
 
