@@ -16,7 +16,7 @@ Issue 3, item 6. Two stages:
 
 Usage::
 
-    python derivations/validate_hcs.py --run          # DSMC (~10-15 min on one core) + report
+    python derivations/validate_hcs.py --run          # DSMC (~3.5 min on one core) + report
     python derivations/validate_hcs.py                # report only, from the stored raw results
     python derivations/validate_hcs.py --run --quick  # tiny smoke run into a temporary directory
 """
@@ -50,9 +50,8 @@ CSV = ROOT / "tables" / "hcs_dsmc_validation.csv"
 TEX = ROOT / "tables" / "hcs_dsmc_validation.tex"
 FIG = ROOT / "docs" / "figures" / "hcs_validation.png"
 FIG_TAILS = ROOT / "docs" / "figures" / "tails.png"
-#: run parameters of the stored results (N, replicas, s_max, s_from, batch_prob, workers)
-FULL = {"N": 100000, "replicas": 4, "s_max": 20.0, "s_from": 8.0, "batch_prob": 0.05,
-        "workers": 2}
+#: run parameters of the stored results (N, replicas, s_max, s_from, batch_prob; ``--workers``)
+FULL = {"N": 100000, "replicas": 4, "s_max": 20.0, "s_from": 8.0, "batch_prob": 0.05}
 QUICK = {"N": 20000, "replicas": 2, "s_max": 6.0, "s_from": 3.0, "batch_prob": 0.05}
 
 

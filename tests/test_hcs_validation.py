@@ -34,8 +34,8 @@ def test_hcs_cheap_point_against_theory(tmp_path):
 
     Started from theta = 1 (MA theta_HCS = 0.790), so the test checks the relaxation too.
     Without the Sonine quantities the reference is the MA theta, with a tolerance set by its known
-    error at this point: the long DSMC run (N = 1e5 x 3, table hcs_dsmc_validation) gives
-    theta = 0.7711 +- 0.0015, 2.5% below MA; over all validated points with |beta| <= 0.5 and
+    error at this point: the long DSMC run (N = 1e5 x 4, table hcs_dsmc_validation) gives
+    theta = 0.7701 +- 0.0008, 2.6% below MA; over all validated points with |beta| <= 0.5 and
     alpha = 0.9 the MA error is <= 6%. We require |theta/theta_MA - 1| < 5% + 3 SEM and that MA
     overestimates theta (sign of the non-Gaussian correction). With the Sonine quantities the
     reference is the Sonine theta (1.5% + 3 SEM) and the Sonine a20, a02, a11 (3 SEM plus
