@@ -38,6 +38,8 @@ def test_all_example_scenes_validate(name):
     ({"run": {"N": 1.5, "collisions_per_particle": 1}}, ["N", "1.5", "integers"]),
     ({"run": {"collision_prob": 0.9, "collisions_per_particle": 1}},
      ["collision_prob", "0.9", "(0, 0.5]"]),
+    ({"run": {"batch_prob": 0.0, "collisions_per_particle": 1}},
+     ["batch_prob", "0.0", "(0, 0.5]"]),
     ({"observables": {"record": ["T", "foo"]}}, ["foo", "allowed"]),
     ({"collisions": {"beta": -1}, "observables": {"record": ["theta"]}}, ["theta", "smooth"]),
     ({"initial": {"type": "gamma", "a2": -0.6}}, ["a2", "-0.6"]),
