@@ -15,7 +15,7 @@ import pytest
 import sympy as sp
 
 from kinetics_sym.derive import tails, tails_gain
-from kinetics_sym.dsmc.collisions import CollisionModel, _collide_block
+from kinetics_sym.dsmc.pair_update import CollisionModel, collide_block
 from kinetics_sym.numeric import evaluate
 from kinetics_sym.numeric_tails import divergent_cumulants, gamma_w
 from kinetics_sym.numeric_tails_gain import solve_gain_balance, spin_averages
@@ -57,8 +57,10 @@ def _collide_large_spin(dims, alpha, b, k, n, rng, w_big=1e6):
     sig /= np.linalg.norm(sig, axis=0)
     g = xi[:d_t] - xj[:d_t]
     vn = np.einsum("ij,ij->j", sig, g)
+    sig *= np.sign(vn)  # the rule's convention: sigma.g > 0
+    vn = np.abs(vn)
     sig0 = sig.copy()
-    _collide_block(model, xi, xj, sig, vn)
+    collide_block(model, xi, xj, sig, vn)
     ratio = np.linalg.norm(xi[d_t:], axis=0) / w_big
     return n1, sig0, ratio, g
 

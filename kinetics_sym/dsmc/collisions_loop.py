@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from kinetics_sym.dsmc.collisions import _Z_LEVELS, CollisionModel, ParticleState
+from kinetics_sym.dsmc.collisions import ParticleState
+from kinetics_sym.dsmc.pair_update import _Z_LEVELS, CollisionModel
 
 __all__ = ["collide_pairs_loop", "draw_candidates"]
 
