@@ -35,12 +35,11 @@ GENERATED_DIR = Path(__file__).resolve().parent / "generated"
 #: ``tables/`` of the source checkout (editable install / repository layout).
 REPO_TABLES_DIR = Path(__file__).resolve().parent.parent / "tables"
 MOMENT_ORDERS = ((0, 2, 4, 6), (0, 2, 4, 6), (0, 1, 2))
-#: Orders not generated yet: each of these HS r=2 moments takes minutes (and GBs) to derive with
-#: the current engine, beyond the cold-regeneration budget. numeric.collisional_moment raises a
-#: ValueError naming the generated set for them. (Open item: derive them once the engine is
-#: faster, then empty this set and rerun ``python derivations/moments.py``.)
-MOMENT_SKIP = {"HD": frozenset(), "HS": frozenset(
-    {(4, 4, 2), (6, 2, 2), (2, 6, 2), (6, 4, 2), (4, 6, 2), (6, 6, 2)})}
+#: Orders left out of ``generated/moments_ma_<dims>.py`` (numeric.collisional_moment raises a
+#: ValueError naming the generated set for them). Empty: the HS r=2 moments (4,4,2) ... (6,6,2),
+#: once skipped because the fully expanded integrand took minutes and GBs, now take seconds
+#: (centre-of-mass velocities averaged out first, see derive.moments._reduced_hs_integral).
+MOMENT_SKIP = {"HD": frozenset(), "HS": frozenset()}
 
 
 def moment_orders(dims: str) -> list[tuple[int, int, int]]:

@@ -34,6 +34,39 @@ def test_spin_correlation_moments_sphere_routes(pqr):
         assert explicit == 0 and collisional_moment(*pqr, "HS") == 0
 
 
+@pytest.mark.parametrize("psi_mono", [(1, 1, 2), (2, 1, 0), (0, 2, 2), (1, 0, 1), (0, 0, 0)])
+def test_reduced_hs_path_is_identical_to_the_full_expansion(psi_mono):
+    """Centre-of-mass velocities averaged out first: the same expression, node for node."""
+    from kinetics_sym.derive.moments import _expanded_integral, _reduced_hs_integral
+
+    reduced = _reduced_hs_integral(psi_mono)
+    assert sp.srepr(reduced) == sp.srepr(_expanded_integral("HS", psi_mono, (0, 0, 0),
+                                                            (0, 0, 0), False))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("psi_mono", [(2, 2, 2), (3, 1, 2)])
+def test_high_order_reduced_hs_moments_equal_the_full_expansion(psi_mono):
+    """mu_44^(2), mu_62^(2): once in MOMENT_SKIP; the full expansion takes ~1-3 min, 0.5-1 GB."""
+    from kinetics_sym.derive.moments import _expanded_integral, _reduced_hs_integral
+
+    assert sp.srepr(_reduced_hs_integral(psi_mono)) == sp.srepr(
+        _expanded_integral("HS", psi_mono, (0, 0, 0), (0, 0, 0), False))
+
+
+@pytest.mark.parametrize("pqr,point", [((4, 4, 2), (0.5, 0.6, 0.4, 1.7)),
+                                       ((2, 6, 2), (0.9, 0.0, 0.5, 0.8))])
+def test_formerly_skipped_hs_moments_match_monte_carlo(pqr, point):
+    """Orders once in regenerate.MOMENT_SKIP (a few seconds cold) vs Monte Carlo quadrature."""
+    p, q, r = pqr
+    a, b, k, th = point
+    exact = float(collisional_moment(p, q, r, "HS").subs({alpha: a, beta: b, kappa: k,
+                                                          theta: th}))
+    mean, err = sample_integrand("HS", lambda c, w, x: c ** (p // 2) * w ** (q // 2) * x**r,
+                                 a, b, k, th, n=1_000_000, seed=p + 10 * q)
+    assert abs(-mean - exact) < 5 * err, (-mean, err, exact)
+
+
 @pytest.mark.parametrize("dims", ["HD", "HS"])
 def test_routes_agree_with_sonine_weights_and_mean_spin(dims):
     weight = 1 + sp.Rational(1, 3) * c_sq**2 - w_sq

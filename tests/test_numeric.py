@@ -187,7 +187,7 @@ def test_generated_moment_set_matches_the_regeneration_manifest():
 
     for dims, module in (("HD", moments_ma_hd), ("HS", moments_ma_hs)):
         assert module.__all__ == [f"mu_{p}_{q}_{r}" for p, q, r in moment_orders(dims)]
-        for p, q, r in MOMENT_SKIP[dims]:
+        for p, q, r in MOMENT_SKIP[dims] | {(8, 0, 0)}:
             with pytest.raises(ValueError, match="outside the generated set"):
                 numeric.collisional_moment(p, q, r, dims, alpha=.5, beta=0, kappa=.4, theta=1)
     zero = numeric.collisional_moment(2, 2, 2, "HD", alpha=.5, beta=.2, kappa=.5, theta=1.1)

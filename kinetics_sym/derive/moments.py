@@ -13,8 +13,14 @@ Isotropy fixes sigma = e_1: int_+ dsigma -> Omega_{d_t} E[Theta(g_1) g_1 ...] wi
   the transverse directions (identified with them by the orthogonal map W -> sigma x W) plus
   d_r-d_t+1 uncoupled components. Transverse and uncoupled averages are isotropic Gaussian
   moments in symbolic dimension (:class:`~kinetics_sym.derive.gaussian.IsotropicWick`).
-* ``HD`` / ``HS`` routes: explicit Cartesian components and explicit cross products, with only
-  one-dimensional Gaussian moments. Both routes must agree when the general one is specialised.
+* ``HD`` / ``HS`` routes: the same decomposition specialised to disks / spheres (``HS`` also
+  gives c.w through planar cross products). Unweighted, spinless ``HS`` integrals first average
+  out the centre-of-mass velocity G = (c1+c2)/2 and H = (w1-w2)/2, which the collision rule does
+  not touch (:func:`_reduced_hs_integral`): the integrand is then a polynomial in g and
+  W = (w1+w2)/2 only, and e.g. mu_66^(2) takes ~15 s and ~150 MB instead of > 6 GB.
+* ``HD-explicit`` / ``HS-explicit`` routes: explicit Cartesian components and explicit cross
+  products, with only one-dimensional Gaussian moments (the independent check). All routes must
+  agree when the general one is specialised.
 
 Mean spin: the direction of Omega_bar is averaged over the sphere (equivalent to averaging sigma
 for rotationally invariant psi) by replacing w0 with lam*z, z ~ N(0, 1/2), and mapping lam^(2k) to
@@ -25,6 +31,7 @@ from __future__ import annotations
 from collections import defaultdict
 from fractions import Fraction
 from functools import lru_cache
+from math import comb
 
 import sympy as sp
 from sympy.polys.rings import ring
@@ -230,11 +237,17 @@ def _general_expectation(space: _GeneralSpace, element):
             for j, y in enumerate(pu):
                 if x and y:
                     bucket[(i, j)] = bucket.get((i, j), 0) + scalar * x * y
-    if space.hs:
+    return _assemble(acc, space.mean_spin, space.hs)
+
+
+def _assemble(acc: dict, mean_spin: bool, hs: bool):
+    """SymPy expression of Omega_{d_t} E[...] from buckets {(param monomial, has_rt): {(i, j): c}}
+    (coefficient c of n_t**i n_u**j)."""
+    if hs:
         n_t, n_u, dt_val, dr_val = 2, 1, sp.Integer(3), sp.Integer(3)
     else:
         n_t, n_u, dt_val, dr_val = d_t - 1, d_r - d_t + 1, d_t, d_r
-    vals = _param_values(space.mean_spin)
+    vals = _param_values(mean_spin)
     rt = 1 / sp.sqrt(2 * sp.pi)
     terms = []
     for (pmono, has_rt), bucket in acc.items():
@@ -333,6 +346,149 @@ def _explicit_expectation(space: _ExplicitSpace, element):
     return omega * total
 
 
+# --------------------------------------------------------------------------- HS, centre of mass out
+# Without weights and mean spin, particle 1 is c1 = G + g/2, w1 = W + H with the centre of mass
+# G = (c1+c2)/2 ~ N(0, I/4) and H = (w1-w2)/2 ~ rho N(0, I/4) independent of g and W = (w1+w2)/2,
+# and G, H do not enter the collision rule: c1' = G + v, w1' = H + y with v = g/2 - q and
+# y = W - t sigma x q. So E_{G,H}[psi] is a small polynomial Q(v^2, y^2, v.y) (computed once in
+# explicit coordinates) and only g and W are left: three transverse scalar products, one planar
+# cross product and the uncoupled spin component, instead of 10 + 6 + 2 variables. Same result
+# (the same rational coefficient of every parameter monomial), far fewer terms.
+@lru_cache(maxsize=None)
+def _centre_average(i: int, j: int, k: int) -> tuple:
+    """E_{G,H}[|G+v|^2i |H+y|^2j ((G+v).(H+y))^k], G ~ N(0, I/4), H ~ rho N(0, I/4) in 3D.
+
+    Returns ((x, y, z, e), coefficient) pairs: the average is the sum of
+    coefficient (v^2)^x (y^2)^y (v.y)^z rho^e.
+    """
+    _, G1, G2, G3, H1, H2, H3, a, b, c, rho = ring("G1,G2,G3,H1,H2,H3,a,b,c,rho", QQ)
+    gv = [G1 + a, G2, G3]           # v = (a, 0, 0), y = (b, c, 0)
+    hy = [rho * H1 + b, rho * H2 + c, rho * H3]
+    poly = (sum(x * x for x in gv) ** i * sum(x * x for x in hy) ** j
+            * sum(x * y for x, y in zip(gv, hy)) ** k)
+    quarter = Fraction(1, 4)
+    avg: dict = defaultdict(Fraction)
+    for mono, coeff in poly.terms():
+        value = Fraction(int(coeff.numerator), int(coeff.denominator))
+        for e in mono[:6]:
+            value *= full_line_moment(e, quarter)
+            if not value:
+                break
+        if value:
+            avg[mono[6:]] += value
+    # c^2 = y^2 - b^2, then a^m b^n = (v^2)^((m-n)/2) (v.y)^n (rotation invariance)
+    sub: dict = defaultdict(Fraction)
+    for (m, n, cc, e), value in avg.items():
+        if cc % 2:
+            raise AssertionError("odd power of y_2 in an isotropic average")
+        h = cc // 2
+        for r in range(h + 1):
+            sub[(m, n + 2 * r, h - r, e)] += value * comb(h, r) * (-1) ** r
+    out = []
+    for (m, n, l, e), value in sorted(sub.items()):
+        if value:
+            if m < n or (m - n) % 2:
+                raise AssertionError("centre-of-mass average is not rotation invariant")
+            out.append((((m - n) // 2, l, n, e), value))
+    return tuple(out)
+
+
+class _ReducedHSSpace:
+    """Ring of the HS route after integrating G and H out: g_1, the transverse scalar products of
+    g_perp (index 0, variance 1) and V (index 1, variance 1/4; sigma x W = rho V), the uncoupled
+    component z (W . sigma = rho z, variance 1/4), the planar cross product E_0_1 = eps(g_perp, V)
+    and the parameters."""
+
+    def __init__(self):
+        self.wick_t = IsotropicWick([1, Fraction(1, 4)])
+        names = (["g1"] + [f"T_{a}_{b}" for a, b in self.wick_t.pairs] + ["z", "E_0_1"]
+                 + list(_PARAMS))
+        self.ring, *gens = ring(",".join(names), QQ)
+        self.gens = dict(zip(names, gens))
+        g = self.gens
+        one = self.ring.one
+        ab, bb, s, t, rho = (g[p] for p in _PARAMS[:5])
+        g1, z = g["g1"], g["z"]
+        qt = {0: bb * one, 1: -2 * bb * s * rho}   # q_perp = bb (g_perp - 2 s sigma x W)
+        v_pre, y_pre = (g1 / 2, {0: one / 2}), (rho * z, {1: rho * one})
+        v_post = (g1 / 2 - ab * g1, _lin({0: one / 2}, qt, -1))
+        y_post = (rho * z, _lin({1: rho * one}, qt, t))
+        self.pre = self._invariants(v_pre, y_pre)
+        self.post = self._invariants(v_post, y_post)
+
+    def _tdot(self, x: dict, y: dict):
+        out = self.ring.zero
+        for a, ca in x.items():
+            for b, cb in y.items():
+                out += ca * cb * self.gens[f"T_{min(a, b)}_{max(a, b)}"]
+        return out
+
+    def _teps(self, x: dict, y: dict):
+        out = self.ring.zero
+        for a, ca in x.items():
+            for b, cb in y.items():
+                if a != b:
+                    out += (1 if a < b else -1) * ca * cb * self.gens["E_0_1"]
+        return out
+
+    def _invariants(self, v, y):
+        (vl, vt), (yu, yt) = v, y
+        return (vl**2 + self._tdot(vt, vt), self._tdot(yt, yt) + yu**2,
+                vl * yu + self._teps(vt, yt))
+
+    def value(self, invariants, q_terms):
+        """Q(v^2, y^2, v.y) of :func:`_centre_average` as a ring element."""
+        v2, y2, vy = invariants
+        rho = self.gens["rho"]
+        powers: dict = {}
+
+        def power(idx, base, e):
+            if (idx, e) not in powers:
+                powers[(idx, e)] = base**e
+            return powers[(idx, e)]
+
+        out = self.ring.zero
+        for (x, y, z, e), c in q_terms:
+            out += (power(0, v2, x) * power(1, y2, y) * power(2, vy, z) * power(3, rho, e)
+                    * QQ(c.numerator, c.denominator))
+        return out
+
+
+@lru_cache(maxsize=None)
+def _reduced_hs_space() -> _ReducedHSSpace:
+    return _ReducedHSSpace()
+
+
+def _reduced_hs_integral(psi_mono: tuple):
+    """I[c^2i w^2j (c.w)^k] for HS without weights or mean spin (same value as the HS route)."""
+    space = _reduced_hs_space()
+    q_terms = _centre_average(*psi_mono)
+    element = space.gens["g1"] * (space.value(space.post, q_terms)
+                                  - space.value(space.pre, q_terms))
+    pairs = tuple(space.wick_t.pairs)
+    quarter = Fraction(1, 4)
+    acc: dict = defaultdict(dict)
+    for mono, coeff in element.terms():
+        half, has_rt = half_line_moment(mono[0])
+        scalar = (Fraction(int(coeff.numerator), int(coeff.denominator)) * half
+                  * full_line_moment(mono[4], quarter))
+        if not scalar:
+            continue
+        tmono = mono[1:4]
+        if mono[5]:
+            pt: tuple = (Fraction(0),)
+            for delta, c in _eps_reduction((mono[5],), ((0, 1),), pairs):
+                shifted = tuple(x + y for x, y in zip(tmono, delta))
+                pt = poly_add(pt, poly_scale(space.wick_t.moment(shifted), c))
+        else:
+            pt = space.wick_t.moment(tmono)
+        bucket = acc[(mono[6:], has_rt)]
+        for i, x in enumerate(pt):
+            if x:
+                bucket[(i, 0)] = bucket.get((i, 0), 0) + scalar * x
+    return _assemble(acc, False, True)
+
+
 # --------------------------------------------------------------------------- shared driver
 @lru_cache(maxsize=None)
 def _space(route: str, mean_spin: bool):
@@ -363,6 +519,18 @@ def _basic_integral(route: str, psi_mono: tuple, w1_mono: tuple, w2_mono: tuple,
     """I[c^2i w^2j (c.w)^k] with weight monomials on particles 1 and 2 (exponent triples)."""
     if route.startswith("HD") and (psi_mono[2] or w1_mono[2] or w2_mono[2]):
         return sp.Integer(0)  # disks: c lies in the plane, omega is normal to it
+    if route == "HS" and not mean_spin and w1_mono == w2_mono == (0, 0, 0):
+        return _reduced_hs_integral(tuple(psi_mono))
+    return _expanded_integral(route, psi_mono, w1_mono, w2_mono, mean_spin)
+
+
+def _expanded_integral(route: str, psi_mono: tuple, w1_mono: tuple, w2_mono: tuple,
+                       mean_spin: bool):
+    """Expand the whole integrand in the route's variables, then average term by term.
+
+    Used for every route and case except the unweighted, spinless HS integrals, which go through
+    :func:`_reduced_hs_integral` (same result, far cheaper for high orders).
+    """
     space, (pre, post, _), expect, g1 = _space(route, mean_spin)
     weight = (_monomial_value(pre, 0, w1_mono, route) * _monomial_value(pre, 1, w2_mono, route))
     delta = (_monomial_value(post, 0, psi_mono, route)
