@@ -416,12 +416,7 @@ class _ReducedHSSpace:
         self.pre = self._invariants(v_pre, y_pre)
         self.post = self._invariants(v_post, y_post)
 
-    def _tdot(self, x: dict, y: dict):
-        out = self.ring.zero
-        for a, ca in x.items():
-            for b, cb in y.items():
-                out += ca * cb * self.gens[f"T_{min(a, b)}_{max(a, b)}"]
-        return out
+    _tdot = _GeneralSpace.tdot  # the same transverse scalar products T_i_j
 
     def _teps(self, x: dict, y: dict):
         out = self.ring.zero
