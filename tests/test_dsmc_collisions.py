@@ -186,3 +186,13 @@ def test_heating_pidduck_gas_has_no_violations(dims):
     collide_step(model, st, rng, 0, flush=True)
     assert viol == 0
     assert st.v_max >= np.sqrt((st.v ** 2).sum(axis=0)).max() - 1e-12
+
+
+def test_sigma_norm_is_the_derived_beta_1():
+    """The DSMC kernel normalisation equals beta_1 integrated by SymPy (derive.tails.beta_1)."""
+    import sympy as sp
+
+    from kinetics_sym.derive.tails import beta_1
+    from kinetics_sym.dsmc.collisions import SIGMA_NORM
+    for d in (2, 3):
+        assert SIGMA_NORM[d] == pytest.approx(float(sp.N(beta_1(d))), rel=1e-15)
