@@ -23,10 +23,10 @@ Root selection (as the former scalar scan + ``brentq``): B on the grid
 theta_MA * logspace(-1.5, 1.5, 121); each sign change is a bracket. B = N / det M with N smooth,
 so a bracket across which det M also changes sign holds a pole of a(theta), not a root, and is
 dropped (the scalar solver converged to the pole there and rejected it by its residual). The
-other brackets are refined together by a vectorised Chandrupatla iteration (inverse quadratic
-interpolation or bisection) to a relative width of 1e-14; a refined point with
-|B| > 1e-6 max(|B| at the bracket ends) + 1e-12 is rejected. Per point the root closest to
-theta_MA in log theta is returned.
+other brackets are refined together by ``scipy.optimize.elementwise.find_root`` (vectorised
+Chandrupatla: inverse quadratic interpolation or bisection) to a relative width of 1e-14; a
+refined point with |B| > 1e-6 max(|B| at the bracket ends) + 1e-12 is rejected. Per point the
+root closest to theta_MA in log theta is returned.
 
 >>> from kinetics_sym.numeric import theta_hcs
 >>> th_ma = theta_hcs("HD", alpha=0.9, beta=0.0, kappa=0.5)
@@ -40,6 +40,7 @@ import functools
 import importlib
 
 import numpy as np
+from scipy.optimize.elementwise import find_root
 
 __all__ = [
     "GRID",
@@ -47,7 +48,6 @@ __all__ = [
     "POWERS",
     "XTOL",
     "balance",
-    "chandrupatla",
     "laurent_coefficients",
     "linear_fixed_point",
     "rhs_functions",
@@ -149,54 +149,6 @@ def balance(coef, u, theta_ma):
     return _balance(_system(coef, u), u, theta_ma)
 
 
-def _step(x1, x2, x3, f1, f2, f3, tol):
-    """Chandrupatla's next fraction t of [x1, x2]: inverse quadratic through the three points
-    where it is monotone enough, else bisection; kept tol/2 away from both ends."""
-    xi = (x1 - x2) / (x3 - x2)
-    phi = (f1 - f2) / (f3 - f2)
-    iqi = (1 - np.sqrt(1 - xi) < phi) & (phi < np.sqrt(xi))
-    t = np.where(iqi, f1 / (f1 - f2) * f3 / (f3 - f2)
-                 - (x3 - x1) / (x2 - x1) * f1 / (f3 - f1) * f2 / (f2 - f3), 0.5)
-    tl = 0.5 * tol / np.abs(x2 - x1)
-    return np.minimum(np.maximum(np.where(np.isfinite(t), t, 0.5), tl), 1 - tl)
-
-
-def chandrupatla(f, x1, x2, f1, f2, x3=None, f3=None, xrtol=XTOL, max_iter=MAX_ITER):
-    """Vectorised Chandrupatla bracketing root refinement of brackets [x1, x2], f1 * f2 <= 0.
-
-    Inverse quadratic interpolation where the last three points allow it, bisection otherwise
-    (T. R. Chandrupatla, Adv. Eng. Softw. 28 (1997) 145; the update of
-    ``scipy.optimize.elementwise.find_root``). An optional earlier point x3 beyond x1 (f3)
-    lets the first step interpolate too. ``f(x, idx)`` evaluates the function at x for the
-    brackets ``idx``; all active brackets advance together. Stops when the bracket is narrower
-    than xrtol |x| or a value is 0. Returns (root, |f(root)|): the bracket end with the smaller
-    |f|, NaN where f was not finite.
-    """
-    x1, x2, f1, f2 = (np.array(v, dtype=float) for v in (x1, x2, f1, f2))
-    x3, f3 = (x2.copy(), f2.copy()) if x3 is None else (np.array(x3, float), np.array(f3, float))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = _step(x1, x2, x3, f1, f2, f3, xrtol * np.abs(x1))
-        act = np.nonzero((f1 != 0) & (f2 != 0))[0]
-        for _ in range(max_iter):
-            if not act.size:
-                break
-            a1, a2, b1, b2 = x1[act], x2[act], f1[act], f2[act]
-            x = a1 + t[act] * (a2 - a1)
-            fx = f(x, act)
-            same = np.sign(fx) == np.sign(b1)     # x replaces x1; the old x1 becomes x3 ...
-            a3, b3 = np.where(same, a1, a2), np.where(same, b1, b2)
-            a2, b2 = np.where(same, a2, a1), np.where(same, b2, b1)   # ... or the new x2
-            x1[act], x2[act], x3[act], f1[act], f2[act], f3[act] = x, a2, a3, fx, b2, b3
-            tol = xrtol * np.abs(np.where(np.abs(fx) < np.abs(b2), x, a2))
-            t[act] = _step(x, a2, a3, fx, b2, b3, tol)
-            act = act[~((fx == 0) | (np.abs(a2 - x) < tol) | ~np.isfinite(fx))]
-    use1 = np.abs(f1) < np.abs(f2)
-    root, res = np.where(use1, x1, x2), np.where(use1, np.abs(f1), np.abs(f2))
-    bad = ~(np.isfinite(f1) & np.isfinite(f2))
-    root[bad], res[bad] = np.nan, np.nan
-    return root, res
-
-
 def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
     """HCS (theta, a) of the linear scheme for 1-D parameter arrays of length P.
 
@@ -227,12 +179,11 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
         q = p[idx]
         return _balance(_system(coef[q], x[:, None]), x[:, None], tm[q], False)[0][:, 0]
 
-    # start from the grid neighbour beyond one end: the first step interpolates as well
-    left = (i > 0) & np.isfinite(vals[p, np.maximum(i - 1, 0)])
-    j1, j2, j3 = np.where(left, i, i + 1), np.where(left, i + 1, i), np.where(left, i - 1, i + 2)
-    j3 = np.where(left | (i + 2 < GRID.size), j3, j2)     # no neighbour: bisect first
-    u, res = chandrupatla(f, GRID[j1], GRID[j2], vals[p, j1], vals[p, j2], GRID[j3],
-                          vals[p, np.minimum(j3, GRID.size - 1)])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sol = find_root(f, (GRID[i], GRID[i + 1]), args=(np.arange(p.size),),
+                        tolerances={"xatol": 0.0, "xrtol": XTOL, "fatol": 0.0, "frtol": 0.0},
+                        maxiter=MAX_ITER)
+    u, res = sol.x, np.abs(sol.f_x)
     ok = res <= 1e-6 * np.maximum(np.maximum(np.abs(v0), np.abs(v1)), 1e-300) + 1e-12
     dist = np.full(vals.shape, np.inf)
     dist[p[ok], i[ok]] = np.abs(np.log(u[ok]))
