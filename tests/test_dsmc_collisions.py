@@ -2,8 +2,7 @@
 import numpy as np
 import pytest
 
-from kinetics_sym.dsmc.collisions import (CollisionModel, ParticleState, collide_step,
-                                          refresh_bound)
+from kinetics_sym.dsmc.collisions import CollisionModel, ParticleState, collide_step, refresh_bound
 from kinetics_sym.dsmc.collisions_loop import collide_pairs_loop
 
 
@@ -78,10 +77,9 @@ def test_angular_momentum_about_contact_and_energy_loss():
     sig = rng.standard_normal(3)
     sig /= np.linalg.norm(sig)
     from kinetics_sym.dsmc.collisions import _collide
-    v1, v2 = v[:, [0]].copy(), v[:, [1]].copy()
     vn = np.array([sig @ (v[:, 0] - v[:, 1])])
     s = sig[:, None] * np.sign(vn)
-    _collide(model, st, np.array([0]), np.array([1]), sig[:, None].copy(), vn, v1, v2)
+    _collide(model, st, np.array([0]), np.array([1]), sig[:, None].copy(), vn)
     sg = s[:, 0]
     v12 = v[:, 0] - v[:, 1]
     s12 = 0.5 * (w[:, 0] + w[:, 1])

@@ -70,6 +70,7 @@ __all__ = [
     "collide_step",
     "refresh_bound",
     "sigma_from_uniform",
+    "split_events",
 ]
 
 
@@ -128,8 +129,9 @@ class ParticleState:
 
     @property
     def bound(self) -> float:
-        """Pair bound B = 2 v_max of |v12| used for the time of an event (simulation units)."""
-        return 2.0 * self.v_max
+        """Pair bound B = 2 v_m of |v12| (v_m = scale_fraction v_max, the speed scale of new
+        events) that sets the time of an event (simulation units)."""
+        return 2.0 * self.v_max * self.scale_fraction
 
     def nbytes(self) -> int:
         """Bytes held per replica by the state arrays (X, speed, stamp)."""
@@ -154,7 +156,7 @@ def _speeds(block: np.ndarray, d_t: int) -> np.ndarray:
     return np.sqrt(np.einsum("ij,ij->j", v, v))
 
 
-def _collide(model: CollisionModel, state: ParticleState, ii, jj, sig, vn, v1=None, v2=None):
+def _collide(model: CollisionModel, state: ParticleState, ii, jj, sig, vn):
     """Apply the rule to pairs (ii, jj) with sigma (d_t, n) and sigma.v12 = vn of any sign."""
     sig = np.array(sig, dtype=float)
     vn = np.asarray(vn, dtype=float)
@@ -182,6 +184,28 @@ class _Scratch:
             self.rev = np.arange(2 * self.cap - 1, -1, -1, dtype=np.int32)
             self.even = np.arange(0, 2 * self.cap, 2, dtype=np.int32)
             self.flat = np.empty(2 * self.cap, dtype=np.intp)
+
+
+def split_events(x: np.ndarray, y: np.ndarray, i: np.ndarray, j: np.ndarray, n_p: int,
+                 v_m: float) -> None:
+    """Split one uniform per event into lead and u1, another into partner and u2 (in place).
+
+    i = floor(N x) and x <- (N x - i) v_m = t1 (a 36-bit uniform independent of i, scaled);
+    j = floor((N - 1) y), y <- (N - 1) y - j = u2, then j skips over i. ``i``, ``j`` are
+    integer output arrays of the same length.
+    """
+    x *= n_p
+    i[:] = x  # truncation = floor for x >= 0
+    if n_p & (n_p - 1) == 0:  # U0 N can round up to N only when N is a power of two
+        np.minimum(i, n_p - 1, out=i)
+    x -= i
+    x *= v_m
+    y *= n_p - 1
+    j[:] = y
+    if (n_p - 1) & (n_p - 2) == 0:
+        np.minimum(j, n_p - 2, out=j)
+    y -= j
+    j += j >= i
 
 
 def _partners(u: np.ndarray, lead: np.ndarray, n_p: int) -> np.ndarray:
@@ -227,20 +251,7 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         rng.random(out=r)
     i, j = np.empty(n_all, dtype=np.intp), np.empty(n_all, dtype=np.intp)
     t1, u2, ang = r[0], r[1], r[2]
-    x, y = t1[n_old:], u2[n_old:]
-    x *= n_p
-    i[n_old:] = x  # truncation = floor for x >= 0
-    if n_p & (n_p - 1) == 0:  # U0 N can round up to N only when N is a power of two
-        np.minimum(i, n_p - 1, out=i)
-    x -= i[n_old:]
-    x *= vm
-    y *= n_p - 1
-    jn = j[n_old:]
-    jn[:] = y
-    if (n_p - 1) & (n_p - 2) == 0:
-        np.minimum(jn, n_p - 2, out=jn)
-    y -= jn
-    jn += jn >= i[n_old:]
+    split_events(t1[n_old:], u2[n_old:], i[n_old:], j[n_old:], n_p, vm)
     scl = None  # per-event speed scales, only when they differ
     if pend is not None:
         i[:n_old], j[:n_old], t1[:n_old], u2[:n_old], ang[:n_old], pscl = pend
@@ -274,13 +285,12 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         if act.size:
             ia = i[act]
             sia = si[act]
-            smin = vm if scl is None else float(scl[act].min())
-            if state.v_max > smin:  # a lead may be faster than its event's scale
-                sa = vm if scl is None else scl[act]
+            sa = vm if scl is None else scl[act]
+            if state.v_max > np.min(sa):  # a lead may be faster than its event's scale
                 over = np.flatnonzero(sia - t1[act] > sa)
                 if over.size:
                     po = act[over]
-                    so = vm if scl is None else scl[po]
+                    so = sa if scl is None else sa[over]
                     cnt = np.ceil((sia[over] - t1[po]) / so).astype(np.intp) - 1
                     extra = (po, cnt, _extra_events(rng, ia[over], cnt, n_p))
                     state.extra_trials += int(cnt.sum())

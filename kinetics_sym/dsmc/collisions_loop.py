@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from kinetics_sym.dsmc.collisions import ParticleState
+from kinetics_sym.dsmc.collisions import ParticleState, split_events
 from kinetics_sym.dsmc.pair_update import _Z_LEVELS, CollisionModel
 
 __all__ = ["collide_pairs_loop", "draw_candidates"]
@@ -21,25 +21,13 @@ __all__ = ["collide_pairs_loop", "draw_candidates"]
 def draw_candidates(rng: np.random.Generator, n: int, m: int, v_m: float):
     """Draw m events: lead i, partner j != i, t1 = u1 v_m, u2 and the sigma uniform.
 
-    One ``rng.random((3, m))`` block, split as in the vectorised step (module docstring of
-    :mod:`kinetics_sym.dsmc.collisions`). Returns ``(i, j, t1, u2, a)``.
+    One ``rng.random((3, m))`` block, split by :func:`~kinetics_sym.dsmc.collisions.split_events`
+    like the vectorised step. Returns ``(i, j, t1, u2, a)``.
     """
     r = rng.random((3, m))
-    x = r[0]
-    x *= n
-    i = x.astype(np.intp)
-    if n & (n - 1) == 0:
-        np.minimum(i, n - 1, out=i)
-    x -= i
-    x *= v_m
-    y = r[1]
-    y *= n - 1
-    j = y.astype(np.intp)
-    if (n - 1) & (n - 2) == 0:
-        np.minimum(j, n - 2, out=j)
-    y -= j
-    j += j >= i
-    return i, j, x, y, r[2]
+    i, j = np.empty(m, dtype=np.intp), np.empty(m, dtype=np.intp)
+    split_events(r[0], r[1], i, j, n, v_m)
+    return i, j, r[0], r[1], r[2]
 
 
 def _sigma(g: list, gn: float, a: float, d_t: int):

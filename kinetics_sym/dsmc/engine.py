@@ -25,8 +25,13 @@ from dataclasses import asdict
 import numpy as np
 from scipy import special
 
-from kinetics_sym.dsmc.collisions import (SIGMA_NORM, CollisionModel, ParticleState, collide_step,
-                                          refresh_bound)
+from kinetics_sym.dsmc.collisions import (
+    SIGMA_NORM,
+    CollisionModel,
+    ParticleState,
+    collide_step,
+    refresh_bound,
+)
 from kinetics_sym.dsmc.driving import apply_driving, driving_in_sim_units
 from kinetics_sym.dsmc.io import load_state
 from kinetics_sym.dsmc.observables import compute_observables, histogram_counts
