@@ -40,7 +40,6 @@ import functools
 import importlib
 
 import numpy as np
-from scipy.optimize.elementwise import find_root
 
 __all__ = [
     "GRID",
@@ -178,6 +177,8 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
     def f(x, idx):
         q = p[idx]
         return _balance(_system(coef[q], x[:, None]), x[:, None], tm[q], False)[0][:, 0]
+
+    from scipy.optimize.elementwise import find_root  # lazy: scipy.optimize costs 0.5 s to import
 
     with np.errstate(divide="ignore", invalid="ignore"):
         sol = find_root(f, (GRID[i], GRID[i + 1]), args=(np.arange(p.size),),
