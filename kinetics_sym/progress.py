@@ -8,11 +8,8 @@ One maintained library, tqdm, draws every progress display of the project:
 * nothing at all with ``quiet=True`` (the ``--quiet`` flag of the CLI) or when the environment
   variable ``KINETICS_SYM_QUIET`` is set to a non-empty value.
 
->>> with progress(total=3, desc="demo", quiet=True) as bar:
-...     for _ in range(3):
-...         bar.update(1)
->>> bar.n
-3
+>>> [x * x for x in progress(range(4), desc="demo", quiet=True)]
+[0, 1, 4, 9]
 """
 from __future__ import annotations
 
