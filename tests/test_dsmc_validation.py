@@ -56,7 +56,7 @@ def test_elastic_smooth_gas_relaxes_to_and_stays_maxwellian(tmp_path):
 def test_pidduck_gas_conserves_energy_and_equilibrates(tmp_path, dims, kappa):
     raw = _scene(dims=dims, kappa=kappa, alpha=1.0, beta=1.0,
                  initial={"type": "maxwellian", "T": 1.0, "theta": 3.0},
-                 run={"collisions_per_particle": 8}, N=10000,
+                 run={"collisions_per_particle": 8}, N=2500, replicas=4,
                  record=("T", "theta", "a20", "a02", "a11"), every=0.25, steady_from=4)
     summ, df = _run(tmp_path, "pid", raw)
     np.testing.assert_allclose(df["T"], df["T"].iloc[0], rtol=1e-11)

@@ -68,6 +68,7 @@ __all__ = [
     "CollisionModel",
     "ParticleState",
     "collide_step",
+    "first_slots",
     "refresh_bound",
     "sigma_from_uniform",
     "split_events",
@@ -91,7 +92,8 @@ class ParticleState:
     speed : ndarray, shape (N,)
         |v_i|, maintained for colliders.
     stamp : ndarray, shape (N,), int32
-        Scratch for the first-occurrence test of the waves (never reset).
+        Scratch for the first-occurrence test of the waves (entries of the wave's particles are
+        reset before use).
     v_max : float
         Upper bound of max_i |v_i|, raised after every wave, recomputed exactly on refresh.
     pending : tuple or None
@@ -172,6 +174,21 @@ def _collide(model: CollisionModel, state: ParticleState, ii, jj, sig, vn):
     return s1, s2
 
 
+_NO_SLOT = np.iinfo(np.int32).max
+
+
+def first_slots(stamp: np.ndarray, flat: np.ndarray, slots: np.ndarray) -> None:
+    """Set ``stamp[p]`` to the smallest slot k with ``flat[k] == p``, for every p in ``flat``.
+
+    Order-free: ``np.minimum.at`` is unbuffered and its result does not depend on the order in
+    which repeated indices are visited (a repeated-index assignment ``stamp[flat] = slots`` would
+    rely on "last write wins", which NumPy does not guarantee). Entries of ``stamp`` not named in
+    ``flat`` are left untouched.
+    """
+    stamp[flat] = _NO_SLOT
+    np.minimum.at(stamp, flat, slots)
+
+
 class _Scratch:
     """Reusable index arrays of the wave test (grown on demand)."""
 
@@ -181,7 +198,7 @@ class _Scratch:
     def ensure(self, n: int) -> None:
         if n > self.cap:
             self.cap = max(n, 2 * self.cap)
-            self.rev = np.arange(2 * self.cap - 1, -1, -1, dtype=np.int32)
+            self.slots = np.arange(2 * self.cap, dtype=np.int32)
             self.even = np.arange(0, 2 * self.cap, 2, dtype=np.int32)
             self.flat = np.empty(2 * self.cap, dtype=np.intp)
 
@@ -268,7 +285,7 @@ def collide_step(model: CollisionModel, state: ParticleState, rng: np.random.Gen
         flat = scr.flat[:2 * n]
         flat[0::2] = i
         flat[1::2] = j
-        stamp[flat[::-1]] = scr.rev[2 * (scr.cap - n):]  # last write = smallest slot wins
+        first_slots(stamp, flat, scr.slots[:2 * n])
         even = scr.even[:n]
         lead_free = stamp[i] == even
         si = speed[i]

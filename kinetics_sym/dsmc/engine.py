@@ -11,9 +11,9 @@ Time bookkeeping (thesis Sec. DSMC and Eq. ``s_variable``):
   (beta_1 = int_{sigma.g>0} sigma.g_hat d sigma, :data:`collisions.SIGMA_NORM`; sigma is sampled
   from its exact law, so only |g| <= B is thinned).
 
-In undriven phases velocities are rescaled to T = 1 every 0.5 in s (and at every record); the
-accumulated factor ``log_scale`` (sim velocity = e^log_scale x true velocity) is recorded, so
-T(s) and T(t) are exact.
+In undriven phases the common drift is removed and the velocities are rescaled to T = 1 every
+0.5 in s (and at every record); the accumulated factor ``log_scale`` (sim velocity =
+e^log_scale x true velocity) is recorded, so T(s) and T(t) are exact.
 """
 from __future__ import annotations
 
@@ -188,8 +188,21 @@ class Branch:
 
     # ----------------------------------------------------------------------------- stepping
     def _rescale(self) -> None:
+        """Remove the common drift, then rescale the velocities to total T = 1 (undriven phases).
+
+        Collisions conserve the total momentum only up to round-off, and cooling leaves a drift
+        u = <v> untouched while the thermal speeds decay; rescaling to T = 1 would multiply u by
+        the cooling factor, about exp(zeta* s) overall, until u dominates max|v| (and with it
+        the pair bound and the acceptance). So u is subtracted at every rescale. Its size
+        relative to the thermal speed, |u|/sqrt(T_t) with T_t = <|v - u|^2>/d_t, is recorded
+        with the factor (``rescalings.csv``, column ``drift``; ``max_drift`` in summary.json).
+        """
         st, sc = self.state, self.scene
-        e = float(np.einsum("ij,ij->", st.v, st.v)) / st.N
+        v = st.v
+        u = v.mean(axis=1)
+        v -= u[:, None]
+        e = float(np.einsum("ij,ij->", v, v)) / st.N
+        drift = math.sqrt(float(u @ u) * sc.d_t / e) if e > 0 else 0.0
         dof = sc.d_t
         if st.w is not None:
             e += 0.25 * sc.kappa * float(np.einsum("ij,ij->", st.w, st.w)) / st.N
@@ -199,7 +212,7 @@ class Branch:
         self.log_scale += math.log(f)
         refresh_bound(st)
         self.s_rescaled = self.s
-        self.rescalings.append((self.s, self.t, f))
+        self.rescalings.append((self.s, self.t, f, drift))
 
     def _step(self, t_target: float | None) -> None:
         sc, st = self.scene, self.state
@@ -315,7 +328,8 @@ class Branch:
                   "s_rescaled", "acc_ratio", "phase", "n_records", "records", "wall",
                   "finished", "quench_state", "label"):
             setattr(self, k, meta[k])
-        self.rescalings = [tuple(x) for x in meta["rescalings"]]
+        # (s, t, factor, drift); checkpoints written before the drift column get NaN
+        self.rescalings = [tuple(x) + (math.nan,) * (4 - len(x)) for x in meta["rescalings"]]
         self.state.v_max = meta["v_max"]
         self.state.extra_trials = meta.get("extra_trials", 0)
         self.rng.bit_generator.state = meta["rng"]

@@ -37,6 +37,7 @@ from kinetics_sym.dsmc.io import (
 )
 from kinetics_sym.dsmc.observables import HIST_EDGES, reference_counts
 from kinetics_sym.dsmc.scene import Driving, Scene
+from kinetics_sym.dsmc.steady import steady_statistics, steady_window
 
 __all__ = [
     "check_resume",
@@ -199,25 +200,12 @@ def _worker(args):
 
 
 def steady_average(values_per_replica: list[np.ndarray]) -> dict:
-    """Mean and standard error of an observable over the averaging window.
+    """Mean and standard error of an observable over a given window of each replica.
 
-    Several replicas: SEM of the replica time-averages. One replica: batch means over up to 10
-    contiguous blocks of the window (accounts for the autocorrelation of successive records).
+    Same as :func:`kinetics_sym.dsmc.steady.steady_statistics` (replica SEM with >= 4 replicas,
+    else the SEM from the integrated autocorrelation time).
     """
-    means = [float(np.mean(v)) for v in values_per_replica if len(v)]
-    if not means:
-        return {"mean": float("nan"), "sem": float("nan"), "n_records": 0}
-    n = sum(len(v) for v in values_per_replica)
-    if len(means) > 1:
-        return {"mean": float(np.mean(means)),
-                "sem": float(np.std(means, ddof=1) / math.sqrt(len(means))), "n_records": n}
-    v = np.asarray(values_per_replica[0], dtype=float)
-    nb = min(10, len(v) // 2)
-    if nb < 2:
-        return {"mean": float(v.mean()), "sem": float("nan"), "n_records": n}
-    blocks = [b.mean() for b in np.array_split(v, nb)]
-    return {"mean": float(v.mean()), "sem": float(np.std(blocks, ddof=1) / math.sqrt(nb)),
-            "n_records": n}
+    return steady_statistics(values_per_replica)
 
 
 def run_scene(scene: Scene, out: str | Path, resume: bool = False,
@@ -311,16 +299,18 @@ def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
     n_acc = sum(b["n_acc_total"] for b in branches)
     n_cand = sum(b["n_cand"] for b in branches)
     cpu = sum(b["wall"] for b in branches)
-    final, steady = {}, {}
+    final, steady, windows = {}, {}, {}
     for label in _branch_labels(scene):
         pre = f"{label}_" if label else ""
         per = _records(results, label)
         for c in obs:
             final[pre + c] = float(np.mean([p[-1][c] for p in per]))
-            win = [np.array([r[c] for r in p if (r["t"] >= scene.steady_from_t
-                             if scene.steady_from_t is not None else r["s"] >= scene.steady_from)])
-                   for p in per]
-            steady[pre + c] = steady_average(win)
+        # detected steady window (MSER-5) and tau_int errors: kinetics_sym.dsmc.steady
+        key = "t" if scene.steady_from_t is not None else "s"
+        sw = steady_window(per, obs, key, scene.steady_from_t if key == "t" else
+                           scene.steady_from, cooling=scene.driving.type == "none")
+        windows[label] = sw["window"]
+        steady.update({pre + c: v for c, v in sw["steady"].items()})
         final[pre + "s"] = float(np.mean([p[-1]["s"] for p in per]))
         final[pre + "t"] = float(np.mean([p[-1]["t"] for p in per]))
     summary = {
@@ -334,8 +324,8 @@ def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
         "acceptance_ratio": n_acc / n_cand if n_cand else float("nan"),
         "final": final,
         "steady": steady,
-        "steady_window": ({"t_from": scene.steady_from_t} if scene.steady_from_t is not None
-                          else {"s_from": scene.steady_from}),
+        "steady_window": windows[""] if "" in windows else windows,
+        "max_drift": max((x[3] for b in branches for x in b["rescalings"]), default=0.0),
         "units": {"T": f"scene units (T_ref = {scene.T_ref})",
                   "t": "nu_ref t, nu_ref = K_dt n sigma^(d_t-1) sqrt(2 T_ref/m)",
                   "s": "accepted collisions / N"},
@@ -348,7 +338,7 @@ def _summarise(scene: Scene, out: Path, results, wall: float) -> dict:
             for x in b["rescalings"]]
     if resc:
         with open(out / "rescalings.csv", "w") as fh:
-            fh.write("replica,branch,s,t,factor\n")
+            fh.write("replica,branch,s,t,factor,drift\n")
             fh.writelines(",".join(repr(x) if isinstance(x, float) else str(x) for x in r) + "\n" for r in resc)
     hists = [n for n in scene.record if n.startswith("hist_")]
     if hists:
