@@ -150,43 +150,85 @@ def _theta_ma(alpha, beta, kappa, d_t, d_r):
     return math.sqrt(h * h + d_t / d_r) + h
 
 
-@pytest.mark.parametrize("dims,d_t,d_r,kappa", [("HD", 2, 1, 0.5), ("HS", 3, 3, 0.4)])
-def test_theta_hcs_against_maxwellian_approximation(tmp_path, dims, d_t, d_r, kappa):
-    alpha, beta = 0.9, 0.0
-    raw = _scene(dims=dims, kappa=kappa, alpha=alpha, beta=beta,
-                 run={"collisions_per_particle": 16}, record=("theta", "a20"), every=0.5,
-                 steady_from=9, N=20000 if dims == "HD" else 10000)
-    # steady_from = 9: at s = 7 theta (HS) is still relaxing, which biases its mean by ~2% and
-    # inflates the batch-means SEM to 0.5-1.3% across seeds (0.3-0.6% from s = 9)
-    summ, _ = _run(tmp_path, "hcs", raw)
-    th = summ["steady"]["theta"]
-    ref = _theta_ma(alpha, beta, kappa, d_t, d_r)
-    # the MA neglects the cumulants; its theta is within ~8% of the Boltzmann value here
-    assert abs(th["mean"] / ref - 1) < 0.08, (th, ref)
-    assert th["sem"] < 0.01 * th["mean"]
-    try:
-        from kinetics_sym import theta_hcs  # the project's derived MA evaluator, if present
-    except ImportError:
-        return
-    assert float(theta_hcs(dims, alpha=alpha, beta=beta, kappa=kappa)) == pytest.approx(
-        ref, rel=1e-12)
+#: cheap HCS runs at (0.9, 0): HD shares the run of test_hcs_validation's cheap point
+HCS_RUNS = {"HD": dict(kappa=0.5, N=10000, s_max=20.0), "HS": dict(kappa=0.4, N=8000, s_max=24.0)}
+DIMS = {"HD": (2, 1), "HS": (3, 3)}
+#: allowance for the Sonine truncation error of the predicted MA error (long runs: DSMC theta
+#: is 0.47% (HD) and 0.13% (HS) below theta_SA)
+MA_ERROR_ALLOWANCE = 0.01
 
 
-def test_step_does_not_bias_hcs_fast(tmp_path):
-    """Collision probability 10% vs 1% per step: theta and a20 agree within errors.
+def _ma_error_accepted(theta: dict, theta_ma: float, expected_err: float) -> bool:
+    """theta_DSMC/theta_MA - 1 equals the expected MA error within 3 SEM + the allowance."""
+    err = theta["mean"] / theta_ma - 1.0
+    return abs(err - expected_err) <= 3 * theta["sem"] / theta_ma + MA_ERROR_ALLOWANCE
 
-    The errors are SEMs over 4 replicas: a single replica's batch means over a 6-s window
-    (25 records, about 4 records per correlation time) underestimate the error of a20.
+
+def _ma_case(dims):
+    from hcs_runs import hcs_summary
+
+    from kinetics_sym.numeric import evaluate
+    kw = HCS_RUNS[dims]
+    p = {"alpha": 0.9, "beta": 0.0, "kappa": kw["kappa"]}
+    theta = hcs_summary(dims, 0.9, 0.0, **kw)["steady"]["theta"]
+    theta_ma = _theta_ma(0.9, 0.0, kw["kappa"], *DIMS[dims])
+    expected = float(evaluate("theta_hcs", dims, approx="sonine", **p)) / theta_ma - 1.0
+    return theta, theta_ma, expected
+
+
+@pytest.mark.parametrize("dims", ["HD", "HS"])
+def test_theta_hcs_against_maxwellian_approximation(dims):
+    """At (0.9, 0) the MA theta_HCS (thesis Eq. expr_theta_M) overestimates theta by the
+    amount of the Sonine correction (theta_SA/theta_MA - 1 = -5.0% HD, -4.7% HS); DSMC
+    (>= 4 replicas, MSER window) must show that error, with its sign, within 3 SEM + 1%.
+
+    The derived evaluator equals the printed equation (the oracle) to 1e-12.
     """
-    res = {}
-    for p in (0.1, 0.01):
-        raw = _scene(alpha=0.9, beta=0.0, run={"collisions_per_particle": 12}, N=20000,
-                     record=("theta", "a20"), every=0.25, steady_from=6, prob=p, seed=3,
-                     replicas=4)
-        res[p] = _run(tmp_path, f"p{p}", raw)[0]["steady"]
+    from kinetics_sym.numeric import evaluate
+    theta, theta_ma, expected = _ma_case(dims)
+    kappa = HCS_RUNS[dims]["kappa"]
+    assert float(evaluate("theta_hcs", dims, alpha=0.9, beta=0.0, kappa=kappa)) == \
+        pytest.approx(theta_ma, rel=1e-12)
+    assert expected < -0.04
+    assert _ma_error_accepted(theta, theta_ma, expected), (theta, theta_ma, expected)
+
+
+@pytest.mark.parametrize("dims", ["HD", "HS"])
+@pytest.mark.parametrize("competitor", ["dsmc_equals_ma", "error_sign_flipped"])
+def test_theta_hcs_ma_check_rejects_competitors(dims, competitor):
+    """Negative control: the same check rejects a DSMC theta equal to theta_MA (no error) and
+    one whose MA error has the opposite sign, at the measured SEM."""
+    theta, theta_ma, expected = _ma_case(dims)
+    fake = theta_ma if competitor == "dsmc_equals_ma" else theta_ma * (1.0 - expected)
+    assert not _ma_error_accepted({"mean": fake, "sem": theta["sem"]}, theta_ma, expected)
+
+
+#: a conflict-dropping batch scheme shifts a20 at HD (0.9, 0) by -0.005 at 6% per step
+#: (docs/dsmc.md); scaled linearly to a step difference dp
+DROPPING_BIAS_PER_P = -0.005 / 0.06
+
+
+def _same_within(a, b, shift=0.0, k=4.0):
+    return abs(a["mean"] + shift - b["mean"]) < k * math.hypot(a["sem"], b["sem"])
+
+
+def test_step_does_not_bias_hcs_fast():
+    """Batches of 50% vs 5% of the particles per step (HD (0.9, 0), N = 1e4 x 4 replicas,
+    s <= 20, MSER window): theta and a20 agree within 4 combined SEMs, and a20 at 5% equals
+    the p -> 0 limit of the long runs (-0.0240 +- 0.0003) within 3 SEMs + 0.001.
+
+    Negative control: the a20 shift a conflict-dropping scheme would give over the same step
+    difference (-0.005 per 0.06, i.e. -0.0375) is rejected by the same check. The errors are
+    replica SEMs (4 replicas).
+    """
+    from hcs_runs import hcs_summary
+    small = hcs_summary("HD", 0.9, 0.0, 0.5)["steady"]
+    large = hcs_summary("HD", 0.9, 0.0, 0.5, batch_prob=0.5)["steady"]
     for k in ("theta", "a20"):
-        a, b = res[0.1][k], res[0.01][k]
-        assert abs(a["mean"] - b["mean"]) < 4 * math.hypot(a["sem"], b["sem"]), (k, a, b)
+        assert _same_within(large[k], small[k]), (k, large[k], small[k])
+    assert abs(small["a20"]["mean"] + 0.0240) < 3 * math.hypot(small["a20"]["sem"], 3e-4) + 1e-3
+    shift = DROPPING_BIAS_PER_P * (0.5 - 0.05)
+    assert not _same_within(large["a20"], small["a20"], shift=shift)
 
 
 @pytest.mark.slow

@@ -10,56 +10,84 @@ from pathlib import Path
 
 import pytest
 
-from kinetics_sym.dsmc import parse_scene, run_scene
-from kinetics_sym.numeric import evaluate, list_quantities
+from hcs_runs import hcs_summary, within
+
+from kinetics_sym.dsmc import run_scene
+from kinetics_sym.numeric import evaluate
 
 ROOT = Path(__file__).resolve().parent.parent
-SONINE = "theta_hcs" in list_quantities("sonine")
 
 
-def _hcs_dsmc(dims, alpha, beta, kappa, N, replicas, s_max, s_from, out, theta0=1.0, seed=1):
-    record = ["theta", "a20", "a02", "a11"] + (["a00_1"] if dims == "HS" else [])
-    scene = parse_scene({
-        "particles": {"dims": dims, "kappa": kappa},
-        "collisions": {"alpha": alpha, "beta": beta},
-        "initial": {"type": "maxwellian", "T": 1.0, "theta": theta0},
-        "run": {"N": N, "collisions_per_particle": s_max, "seed": seed, "replicas": replicas,
-                "workers": 1, "batch_prob": 0.05},
-        "observables": {"record": record, "every": 0.25, "steady_from": s_from}})
-    return run_scene(scene, out, progress=False)["steady"]
+#: the cheap point: disks at alpha = 0.9, beta = 0, where MA and Sonine are far apart
+#: (theta_MA = 0.4695, theta_SA = 0.4461; a20: 0 against -0.0196; a02: 0 against 0.116)
+POINT = ("HD", 0.9, 0.0, 0.5)
+#: known truncation error of the Sonine theory at POINT (long runs, N = 1e5 x 4, table
+#: hcs_dsmc_validation: theta +0.47%, a20 +0.0034, a02 -0.005, a11 -0.005), rounded up; theta
+#: relative, the cumulants absolute
+SONINE_ALLOWANCE = {"theta": 0.01, "a20": 0.005, "a02": 0.03, "a11": 0.01}
+QUANTITIES = tuple(SONINE_ALLOWANCE)
 
 
-def test_hcs_cheap_point_against_theory(tmp_path):
-    """HD, alpha = 0.9, beta = 0.5, kappa = 1/2: N = 2e4, 2 replicas, s <= 10, window s >= 4.
+def _prediction(approx: str) -> dict:
+    dims, a, b, k = POINT
+    p = {"alpha": a, "beta": b, "kappa": k}
+    if approx == "ma":  # the Maxwellian approximation: theta_MA and vanishing cumulants
+        return {"theta": float(evaluate("theta_hcs", dims, **p)), "a20": 0.0, "a02": 0.0,
+                "a11": 0.0}
+    out = {"theta": float(evaluate("theta_hcs", dims, approx="sonine", **p))}
+    out.update({c: float(evaluate(f"{c}_hcs", dims, approx="sonine", **p))
+                for c in QUANTITIES[1:]})
+    return out
 
-    Started from theta = 1 (MA theta_HCS = 0.790), so the test checks the relaxation too.
-    Without the Sonine quantities the reference is the MA theta, with a tolerance set by its known
-    error at this point: the long DSMC run (N = 1e5 x 4, table hcs_dsmc_validation) gives
-    theta = 0.7701 +- 0.0008, 2.6% below MA; over all validated points with |beta| <= 0.5 and
-    alpha = 0.9 the MA error is <= 6%. We require |theta/theta_MA - 1| < 5% + 3 SEM and that MA
-    overestimates theta (sign of the non-Gaussian correction). With the Sonine quantities the
-    reference is the Sonine theta (1.5% + 3 SEM) and the Sonine a20, a02, a11 (3 SEM plus
-    0.01, 0.03, 0.02: the size of the truncation error expected at these small cumulants).
+
+def _accepted(steady: dict, pred: dict) -> dict:
+    """Window check of each quantity: 3 replica SEMs plus the Sonine truncation allowance."""
+    out = {}
+    for q, allow in SONINE_ALLOWANCE.items():
+        allow = allow * abs(pred[q]) if q == "theta" else allow
+        out[q] = within(steady[q], pred[q], allow)
+    return out
+
+
+def _point_steady():
+    st = hcs_summary(*POINT)["steady"]
+    assert all(st[q]["n_records"] >= 4 * 20 for q in QUANTITIES)  # 4 replicas, >= 5 in s
+    return st
+
+
+def test_hcs_cheap_point_against_theory():
+    """HD (0.9, 0, kappa 1/2), N = 1e4 x 4 replicas, s <= 20, MSER window: DSMC confirms the
+    Sonine theta_HCS, a20, a02 and a11 (thesis Eqs. HCS_SA, Sonine_expansion_IRHS) within 3
+    replica SEMs plus the Sonine truncation error measured in the long runs.
+
+    The windows are narrower than half the MA-Sonine gap of every quantity, so the check can
+    tell the theories apart; the negative control below feeds it the MA values.
     """
-    p = {"alpha": 0.9, "beta": 0.5, "kappa": 0.5}
-    st = _hcs_dsmc("HD", N=20000, replicas=2, s_max=10.0, s_from=4.0, out=tmp_path, **p)
-    theta, sem = st["theta"]["mean"], st["theta"]["sem"]
-    theta_ma = evaluate("theta_hcs", "HD", **p)
-    assert abs(theta / theta_ma - 1) < 0.05 + 3 * sem / theta_ma
-    assert theta < theta_ma + 3 * sem
-    # cumulants: small and of the signs of the long run (a20 < 0 < a11, a02)
-    assert -0.04 < st["a20"]["mean"] < 0.0 + 3 * st["a20"]["sem"]
-    # a02 is a mean of w^4: rare particles that have not collided for long keep their spin
-    # while the gas cools (the algebraic w tail), so its spread is heavy-tailed; bound it by
-    # its replica SEM rather than by a fixed interval
-    assert 0.0 < st["a11"]["mean"] < 0.08
-    assert 0.0 < st["a02"]["mean"] and st["a02"]["mean"] - 3 * st["a02"]["sem"] < 0.15
-    if SONINE:
-        theta_sa = evaluate("theta_hcs", "HD", approx="sonine", **p)
-        assert abs(theta / theta_sa - 1) < 0.015 + 3 * sem / theta_sa
-        for c, tol in (("a20", 0.01), ("a02", 0.03), ("a11", 0.02)):
-            pred = evaluate(f"{c}_hcs", "HD", approx="sonine", **p)
-            assert abs(st[c]["mean"] - pred) < tol + 3 * st[c]["sem"], c
+    st = _point_steady()
+    sa, ma = _prediction("sonine"), _prediction("ma")
+    ok = _accepted(st, sa)
+    assert all(ok.values()), (ok, {q: st[q] for q in QUANTITIES}, sa)
+    for q in QUANTITIES:
+        allow = SONINE_ALLOWANCE[q] * (abs(sa[q]) if q == "theta" else 1.0)
+        assert 3 * st[q]["sem"] + allow < 0.5 * abs(sa[q] - ma[q]), q
+
+
+@pytest.mark.parametrize("q", QUANTITIES)
+def test_hcs_cheap_point_rejects_maxwellian_approximation(q):
+    """Negative control: the same check fed the MA values (theta_MA, a20 = a02 = a11 = 0)
+    rejects each of them."""
+    assert not _accepted(_point_steady(), _prediction("ma"))[q]
+
+
+def test_hcs_cheap_point_reproduces_stored_table():
+    """The cheap run (other seed, N = 1e4) reproduces the stored row of the long runs
+    (N = 1e5 x 4) within 4 combined SEMs (+0.5% for the finite-N and window differences)."""
+    st = _point_steady()
+    ref = _stored()[POINT[:3]]
+    for q in QUANTITIES:
+        m, e = float(ref[f"{q}_dsmc"]), float(ref[f"{q}_dsmc_sem"])
+        tol = 4 * math.hypot(e, st[q]["sem"]) + 0.005 * max(1.0, abs(m)) * (q == "theta")
+        assert abs(st[q]["mean"] - m) < tol, (q, st[q], m, e)
 
 
 def _stored():
@@ -91,26 +119,26 @@ def test_hcs_several_points_reproduce_table_and_ma_bounds(tmp_path):
             tol = 4 * math.hypot(e, st[q]["sem"]) + 0.005 * max(1.0, abs(m))
             assert abs(st[q]["mean"] - m) < tol, (dims, a, b, q, st[q], m)
         assert abs(st["theta"]["mean"] / theta_ma - 1) < 0.16
-        if SONINE and all(abs(st[c]["mean"]) < 0.1 for c in ("a20", "a02", "a11")):
+        if all(abs(st[c]["mean"]) < 0.1 for c in ("a20", "a02", "a11")):
             theta_sa = evaluate("theta_hcs", dims, approx="sonine", alpha=a, beta=b, kappa=kappa)
             assert abs(theta_sa - st["theta"]["mean"]) <= abs(theta_ma - st["theta"]["mean"])
 
 
 def test_validation_script_report_runs_from_stored_results(tmp_path, monkeypatch):
-    """The report stage (tables + figures) works from the committed raw results."""
+    """The report stage works from the committed raw results and regenerates the committed
+    table byte for byte; the stored runs have no bound violations (docs claim 0)."""
     sys.path.insert(0, str(ROOT / "derivations"))
     import json
 
     import validate_hcs as v
 
     raw = json.loads(v.RAW.read_text())
-    # rare bound violations (docs/dsmc.md): 6 in ~1.2e8 collisions; require a rate < 1e-6
-    collisions = sum(r["run"]["N"] * r["run"]["s_max"] * r["run"]["replicas"] for r in raw.values())
     assert len(raw) >= 14
-    assert sum(r["bound_violations"] for r in raw.values()) < 1e-6 * collisions
+    assert sum(r["bound_violations"] for r in raw.values()) == 0
     rows = v.table_rows(raw)
     v.write_tables(rows, tmp_path / "v.csv", tmp_path / "v.tex")
-    assert (tmp_path / "v.csv").read_text().count("\n") == len(raw) + 1
+    assert (tmp_path / "v.csv").read_text() == v.CSV.read_text()
+    assert (tmp_path / "v.tex").read_text() == v.TEX.read_text()
     slopes = v.measured_slopes(raw["HD_a0.5_b0"])
     assert slopes["gamma_w"] == pytest.approx(evaluate("gamma_w", "HD", alpha=0.5, beta=0.0,
                                                        kappa=0.5), rel=0.1)

@@ -1,6 +1,7 @@
 """Collisional-moment engine: general route vs explicit coordinates vs Monte Carlo quadrature,
 and the derived thesis Table "energy_production_rates" and Eq. (expr_theta_M)."""
 import math
+import zlib
 
 import pytest
 import sympy as sp
@@ -104,7 +105,8 @@ def test_closed_form_matches_monte_carlo_quadrature(dims, name, point):
         pytest.skip("c.w = 0 for disks")
     a, b, k, th = point
     exact = float(collisional_integral(sym, dims).subs({alpha: a, beta: b, kappa: k, theta: th}))
-    mean, err = sample_integrand(dims, fn, a, b, k, th, n=1_000_000, seed=hash(name) % 1000)
+    seed = zlib.crc32(name.encode()) % 1000  # the same in every process (unlike hash(str))
+    mean, err = sample_integrand(dims, fn, a, b, k, th, n=1_000_000, seed=seed)
     assert abs(mean - exact) < 5 * err, (mean, err, exact)
 
 

@@ -239,7 +239,7 @@ def test_generated_and_tables_byte_reproducible():
 
 
 # --------------------------------------------------------------------------- DSMC
-def _w_slope(dims, a, b, N, replicas, s_max, s_from, window, seed=1, tmp=None):
+def _w_hist(dims, a, b, N, replicas, s_max, s_from, seed=1, tmp=None):
     import sys
     from pathlib import Path
 
@@ -251,25 +251,72 @@ def _w_slope(dims, a, b, N, replicas, s_max, s_from, window, seed=1, tmp=None):
     from kinetics_sym.dsmc import run_scene
 
     run = {"N": N, "replicas": replicas, "s_max": s_max, "s_from": s_from,
-           "batch_prob": 0.05, "workers": 1}
+           "batch_prob": 0.05}
     run_scene(v.scene_for(dims, a, b, run, seed=seed), tmp, progress=False)
     h = pd.read_csv(Path(tmp) / "histograms.csv")
-    h = h[h.quantity == "hist_w"]
+    return h[h.quantity == "hist_w"]
+
+
+def _slope(h, window):
+    """-d log P_w/d log w over the window, and its standard error from the replica SEMs of
+    the bins (weighted least squares)."""
     x = np.sqrt(h.bin_lo * h.bin_hi).to_numpy()
-    pdf = h.pdf_steady.to_numpy()
-    m = (x > window[0]) & (x < window[1]) & (pdf > 0)
-    return -np.polyfit(np.log(x[m]), np.log(pdf[m]), 1)[0]
+    pdf, sem = h.pdf_steady.to_numpy(), h.pdf_steady_sem.to_numpy()
+    m = (x > window[0]) & (x < window[1]) & (pdf > 0) & (sem > 0)
+    coef, cov = np.polyfit(np.log(x[m]), np.log(pdf[m]), 1, w=pdf[m] / sem[m], cov="unscaled")
+    return -coef[0], float(np.sqrt(cov[0, 0]))
 
 
-def test_dsmc_rotational_tail_slope_fast(tmp_path):
-    """HD, alpha = 0.5, beta = 0: log-log slope of the |w| histogram vs gamma_w (MA) = 6.09.
+def _w_slope(dims, a, b, N, replicas, s_max, s_from, window, seed=1, tmp=None):
+    return _slope(_w_hist(dims, a, b, N, replicas, s_max, s_from, seed, tmp), window)[0]
 
-    N = 2e4, s <= 8, window 1.8 < w < 4.5 (pre-asymptotic: measured 5.5-5.8 over seeds; the long
-    run gives 5.91 on 2 < w < 5). Tolerance 15%.
+
+def _slope_accepted(fit, prediction, allowance):
+    slope, se = fit
+    return abs(slope - prediction) <= 3 * se + allowance * prediction
+
+
+_TAIL_FITS = {}
+
+
+def _fast_fit(dims, a, b, tmp_path_factory):
+    key = (dims, a, b)
+    if key not in _TAIL_FITS:
+        h = _w_hist(dims, a, b, 10000, 4, 10.0, 4.0, tmp=tmp_path_factory.mktemp("tail"))
+        _TAIL_FITS[key] = _slope(h, (2.0, 5.0))
+    return _TAIL_FITS[key]
+
+
+#: the fast points: HS (0.7, 0), where the gain correction moves gamma_w from 8.99 to 6.54
+#: (long-run fit 6.43), and HD (0.7, 0.5), the loss-dominated disk case (7.85; fit 7.74)
+FAST_TAILS = {("HS", 0.7, 0.0): ("loss_gain", "loss", 0.10),
+              ("HD", 0.7, 0.5): ("loss", None, 0.08)}
+
+
+@pytest.mark.parametrize("point", list(FAST_TAILS))
+def test_dsmc_rotational_tail_slope_fast(point, tmp_path_factory):
+    """Log-log slope of the steady |w| histogram over 2 < w < 5 (N = 1e4 x 4 replicas,
+    s <= 10, window s >= 4) against gamma_w, within 3 SE of the fit plus an allowance for the
+    pre-asymptotic window: 10% at HS (0.7, 0) for the gain-corrected exponent, and the 8% of
+    the long runs at HD (0.7, 0.5) for the loss-only one (measured 7.56-7.86 over 3 seeds;
+    HS 6.30-6.63). At HD (0.7, 0.5) the two models differ by 1%, so only HS tells them apart.
     """
-    slope = _w_slope("HD", 0.5, 0.0, 20000, 1, 8.0, 3.0, (1.8, 4.5), tmp=tmp_path)
-    gw = evaluate("gamma_w", "HD", alpha=0.5, beta=0.0, kappa=0.5)
-    assert slope == pytest.approx(gw, rel=0.15)
+    dims, a, b = point
+    model, _, allowance = FAST_TAILS[point]
+    kappa = 0.5 if dims == "HD" else 0.4
+    pred = evaluate("gamma_w", dims, alpha=a, beta=b, kappa=kappa, tail_model=model)
+    fit = _fast_fit(dims, a, b, tmp_path_factory)
+    assert fit[1] < 0.05 * pred
+    assert _slope_accepted(fit, pred, allowance), (fit, pred)
+
+
+def test_dsmc_rotational_tail_slope_rejects_loss_only_exponent(tmp_path_factory):
+    """Negative control: at HS (0.7, 0) the same check fed the loss-only gamma_w (8.99)
+    rejects it."""
+    point = ("HS", 0.7, 0.0)
+    model, competitor, allowance = FAST_TAILS[point]
+    pred = evaluate("gamma_w", "HS", alpha=0.7, beta=0.0, kappa=0.4, tail_model=competitor)
+    assert not _slope_accepted(_fast_fit(*point, tmp_path_factory), pred, allowance)
 
 
 @pytest.mark.slow
