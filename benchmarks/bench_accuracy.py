@@ -101,7 +101,7 @@ For each homogeneous cooling state (HCS) point the table gives the temperature r
   a20 = 0 by construction, so its a20 error is |a20_ref|);
 * **Sonine**: `evaluate("theta_hcs"/"a20_hcs", ..., approx="sonine")` (default `linear`
   variant: the vectorised fixed point of the linearised moment equations,
-  `kinetics_sym.numeric_sonine_root`; where it finds no fixed point the row is "-" and the
+  `kinetics_sym.numeric.sonine_root`; where it finds no fixed point the row is "-" and the
   time is that of the failed attempt);
 * **DSMC N=...**: one short run per size (1 replica, seed 1, Maxwellian start at the MA theta
   like the reference runs, 15 collisions per particle, averaged over s = 8..15; the ± is its

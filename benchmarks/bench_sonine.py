@@ -7,7 +7,7 @@ runs, after one warm-up call):
 (a) one scalar ``theta_hcs(..., approx sonine)`` call (linear variant, the default) for HD and HS;
 (b) one array call over ``--n-array`` points (alpha in [0.6, 1], beta in [-0.3, 1], seeded);
 (b') of (a), the one call of each generated right-hand side on the 5 theta nodes x (1 + n)
-     cumulant columns (:func:`kinetics_sym.numeric_sonine_root.laurent_coefficients`): the floor;
+     cumulant columns (:func:`kinetics_sym.numeric.sonine_root.laurent_coefficients`): the floor;
 (c) the scalar solver the package used before (kept here only, as :func:`_old_theta_root`:
     121 grid points of the theta balance, each from (n + 1) scalar calls of every generated
     right-hand side, then ``brentq``), at the same scalar point, for the speed-up ratio.
@@ -27,8 +27,8 @@ from functools import partial
 import numpy as np
 
 from kinetics_sym.numeric import theta_hcs as theta_ma
-from kinetics_sym.numeric_sonine import SonineBreakdownWarning, cumulant_names, theta_hcs
-from kinetics_sym.numeric_sonine_root import laurent_coefficients, rhs_functions
+from kinetics_sym.numeric.sonine import SonineBreakdownWarning, cumulant_names, theta_hcs
+from kinetics_sym.numeric.sonine_root import laurent_coefficients, rhs_functions
 
 __all__ = ["main", "median_time"]
 

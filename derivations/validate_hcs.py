@@ -160,10 +160,10 @@ def sonine_state(dims: str, alpha: float, beta: float) -> dict:
     if "theta_hcs" not in list_quantities("sonine"):
         return nan
     try:
-        from kinetics_sym import numeric_sonine
+        from kinetics_sym.numeric import sonine
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            st = numeric_sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=KAPPA[dims])
+            st = sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=KAPPA[dims])
         return {k: float(st[k]) for k in nan}
     except (ValueError, ImportError, AttributeError, np.linalg.LinAlgError):
         return nan

@@ -76,7 +76,7 @@ _BETAS = (-0.5, 0.0, 0.5, 1.0)
 
 def sonine_tables(timer) -> dict:
     """tables/sonine_hcs.{csv,tex} (rough) and tables/sonine_smooth_hcs.{csv,tex}."""
-    from kinetics_sym import numeric_sonine as ns
+    from kinetics_sym.numeric import sonine as ns
 
     def rough_rows():
         rows = []

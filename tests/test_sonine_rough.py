@@ -81,7 +81,7 @@ def rhs_syms(rhs):
 
 def test_kappa_to_zero_translational_equation_is_smooth():
     """kappa -> 0 (no rotational inertia coupling): the a20 equation tends to the smooth one."""
-    from kinetics_sym.numeric_sonine import a2_hcs, rhs
+    from kinetics_sym.numeric.sonine import a2_hcs, rhs
 
     for dims in ("HD", "HS"):
         n = 4 if dims == "HD" else 5
@@ -94,7 +94,7 @@ def test_kappa_to_zero_translational_equation_is_smooth():
 
 def test_hcs_points_and_stability():
     from kinetics_sym.numeric import evaluate
-    from kinetics_sym.numeric_sonine import hcs_state
+    from kinetics_sym.numeric.sonine import hcs_state
 
     for dims, k in (("HD", 0.5), ("HS", 0.4)):
         h = hcs_state(dims, alpha=1.0, beta=1.0, kappa=k)
@@ -114,7 +114,7 @@ def test_hcs_points_and_stability():
 
 
 def test_evolve_reaches_hcs_and_ma_matches_sonine_theta_equation():
-    from kinetics_sym.numeric_sonine import evolve, hcs_state, rhs
+    from kinetics_sym.numeric.sonine import evolve, hcs_state, rhs
 
     out = evolve("HD", alpha=0.9, beta=0.0, kappa=0.5, theta0=1.0, s_max=200.0)
     h = hcs_state("HD", alpha=0.9, beta=0.0, kappa=0.5)
@@ -172,7 +172,7 @@ def test_breakdown_is_flagged():
     (docs/validation.md); the API says so instead of returning the number silently."""
     import warnings
 
-    from kinetics_sym.numeric_sonine import SonineBreakdownWarning, hcs_state
+    from kinetics_sym.numeric.sonine import SonineBreakdownWarning, hcs_state
     with pytest.warns(SonineBreakdownWarning, match="a02"):
         hcs_state("HD", alpha=0.7, beta=-0.5, kappa=0.5)
     with warnings.catch_warnings():

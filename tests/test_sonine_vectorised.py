@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq, fsolve
 
-from kinetics_sym import numeric_sonine as ns
-from kinetics_sym import numeric_sonine_root as nsr
+from kinetics_sym.numeric import sonine as ns
+from kinetics_sym.numeric import sonine_root as nsr
 from kinetics_sym.numeric import evaluate
 
 KAPPA = {"HD": 0.5, "HS": 0.4}

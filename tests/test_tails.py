@@ -11,7 +11,7 @@ import sympy as sp
 
 from kinetics_sym.derive import tails
 from kinetics_sym.numeric import QUANTITIES, Quantity, evaluate
-from kinetics_sym.numeric_tails import (DivergentCumulantWarning, divergent_cumulants,
+from kinetics_sym.numeric.tails import (DivergentCumulantWarning, divergent_cumulants,
                                         first_divergent_orders, hcs_moments, warn_if_divergent)
 from kinetics_sym.symbols import K_dt, d_r, d_t
 
@@ -196,11 +196,11 @@ def test_warn_if_divergent_and_evaluate_hook():
         assert not warn_if_divergent("a20_hcs", "HD", **p)
         assert not warn_if_divergent("a02_hcs", "HD", **p)   # gamma_w ~ 6.1: a02 finite
         assert not warn_if_divergent("theta_hcs", "HD", **p)
-    # evaluate() warns for any registered cumulant (a dummy one here)
+    # evaluate() warns for any quantity tagged "cumulant" (a dummy one here)
     key = ("a03_hcs", "ma")
     assert key not in QUANTITIES
     QUANTITIES[key] = Quantity("a03_hcs", "ma", ("alpha", "beta", "kappa"), (),
-                               lambda dims, **kw: 0.0, "dummy")
+                               lambda dims, **kw: 0.0, "dummy", ("cumulant",))
     try:
         with pytest.warns(DivergentCumulantWarning):
             evaluate("a03_hcs", "HD", **p)

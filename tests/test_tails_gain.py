@@ -17,8 +17,8 @@ import sympy as sp
 from kinetics_sym.derive import tails, tails_gain
 from kinetics_sym.dsmc.pair_update import CollisionModel, collide_block
 from kinetics_sym.numeric import evaluate
-from kinetics_sym.numeric_tails import divergent_cumulants, gamma_w
-from kinetics_sym.numeric_tails_gain import solve_gain_balance, spin_averages
+from kinetics_sym.numeric.tails import divergent_cumulants, gamma_w
+from kinetics_sym.numeric.tails_gain import solve_gain_balance, spin_averages
 from kinetics_sym.symbols import beta, kappa
 from kinetics_sym.testing import assert_sym_equal
 

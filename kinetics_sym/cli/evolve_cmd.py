@@ -3,7 +3,7 @@
 ``kinetics-sym evolve --dims HD --alpha .9 --beta 0 --kappa .5 --theta0 1 [--a20 ..] [--a02 ..]
 [--a11 ..] [--a00_1 ..] --s-max 20 [--approx ma|sonine] [--variant nonlinear|linear]
 [--points N] [--json]`` prints the time series of theta and the cumulants
-(:func:`kinetics_sym.numeric_sonine.evolve`).
+(:func:`kinetics_sym.numeric.sonine.evolve`).
 """
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from kinetics_sym.numeric_sonine import DEFAULT_ROUGH, cumulant_names, evolve
+    from kinetics_sym.numeric.sonine import DEFAULT_ROUGH, cumulant_names, evolve
 
     names = cumulant_names(args.dims)
     cums = {}

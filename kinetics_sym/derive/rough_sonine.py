@@ -41,7 +41,7 @@ DSMC 0.53), and it keeps a stable fixed point at points where the nonlinear one 
 (0.5, -0.8): theta 123.4, DSMC 124.3; (0.5, 0)). Where a02 is of order one (e.g. (0.7, -0.5))
 its fixed point is unphysical (a02 ~ 20): the truncation breaks down there. The homogeneous
 stability of each (Jacobian at the fixed point, :func:`rough_jacobian`; eigenvalues in
-:mod:`kinetics_sym.numeric_sonine`) is the thesis's criterion to choose;
+:mod:`kinetics_sym.numeric.sonine`) is the thesis's criterion to choose;
 ``tables/sonine_hcs.csv`` lists max Re(eigenvalue).
 """
 from __future__ import annotations

@@ -298,7 +298,7 @@ def tail_tables() -> dict:
     lowest divergent a_0q and a_jj.
     """
     from kinetics_sym.numeric import evaluate
-    from kinetics_sym.numeric_tails import first_divergent_orders
+    from kinetics_sym.numeric.tails import first_divergent_orders
 
     rows = []
     for dims in ("HD", "HS"):

@@ -12,13 +12,14 @@ with mu20 = d_t K xi_t*/2, mu02 = d_r K xi_r*/2 at the HCS (``approx="ma"``: MA 
 theta_HCS; ``approx="sonine"``: Sonine-linearised mu20 at the Sonine HCS state). The algebraic
 tails make a_0q diverge for 2q >= gamma_w - 1 and a_jj for j >= gamma_cw - 1 (any a_pq
 containing a divergent <w^2q> diverges too, see :func:`divergent_cumulants`);
-:func:`warn_if_divergent` issues a :class:`DivergentCumulantWarning` and is called by
-:func:`kinetics_sym.numeric.evaluate` for every cumulant quantity ``a<p><q>[_hcs]``.
+:func:`warn_if_divergent` issues a :class:`DivergentCumulantWarning`; this module registers it
+as the registry hook of every quantity tagged ``"cumulant"`` (``a<p><q>[_hcs]``), so
+:func:`kinetics_sym.numeric.evaluate` runs it.
 
 ``tail_model="loss_gain"`` (gamma_w only; default ``"loss"``, the published loss-dominance form
 above) keeps the gain of the large-spin collision map w1' ~ r w1 (:mod:`kinetics_sym.derive.
 tails_gain`): gamma_w solves gamma_w - 1 = R (1 - E[r^(gamma_w - 1)]), R = K d_r/mu02
-(:mod:`kinetics_sym.numeric_tails_gain`). It tends to 4 (HD), 17/4 (HS) for beta -> -1 with
+(:mod:`kinetics_sym.numeric.tails_gain`). It tends to 4 (HD), 17/4 (HS) for beta -> -1 with
 theta_HCS -> inf; it is inf at beta = -1 exactly and at Pidduck, like the loss-only value.
 gamma_cw has no gain-corrected form (the map of c^2 w^2 is not multiplicative).
 
@@ -39,15 +40,11 @@ import warnings
 import numpy as np
 
 from kinetics_sym.model import check_param, get_dims
-from kinetics_sym.numeric import (
-    QUANTITIES,
-    _finish,
-    _generated,
-    register_quantity,
-    theta_hcs,
-    xi_r,
-    xi_t,
-)
+from kinetics_sym.numeric import sonine
+from kinetics_sym.numeric.ma import theta_hcs, xi_r, xi_t
+from kinetics_sym.numeric.registry import (QUANTITIES, finish, generated, register_hook,
+                                           register_quantity)
+from kinetics_sym.numeric.tails_gain import solve_gain_balance
 
 __all__ = [
     "TAIL_MODELS",
@@ -81,7 +78,7 @@ def hcs_moments(dims: str, approx: str = "ma", *, alpha, beta, kappa):
 
     ``approx="ma"``: MA rates at the MA theta_HCS. ``approx="sonine"``: the Sonine-linearised
     mu20 (generated ``mu20_sonine_<dims>``) at the Sonine HCS state (theta, cumulants) of
-    :func:`kinetics_sym.numeric_sonine.hcs_state`, and mu02 = d_r mu20/d_t (HCS balance).
+    :func:`kinetics_sym.numeric.sonine.hcs_state`, and mu02 = d_r mu20/d_t (HCS balance).
     """
     d = get_dims(dims)
     a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
@@ -100,27 +97,22 @@ def hcs_moments(dims: str, approx: str = "ma", *, alpha, beta, kappa):
                            otypes=[float])(*np.broadcast_arrays(a, b, k))
         m20 = float(m20) if np.ndim(m20) == 0 else m20
         m02 = np.where(np.asarray(b) == -1.0, 0.0, d.d_r * np.asarray(m20) / d.d_t)
-        return m20, _finish(m02)   # Sonine HCS: mu02/d_r = mu20/d_t; smooth: rotations frozen
+        return m20, finish(m02)   # Sonine HCS: mu02/d_r = mu20/d_t; smooth: rotations frozen
     raise ValueError(f"approx={approx!r} is not allowed; allowed values: ma, sonine")
 
 
 @functools.lru_cache(maxsize=4096)
 def _mu20_sonine_scalar(dims: str, alpha: float, beta: float, kappa: float) -> float:
-    """Sonine-linearised mu20 at the Sonine HCS state of :mod:`kinetics_sym.numeric_sonine`.
+    """Sonine-linearised mu20 at the Sonine HCS state of :mod:`kinetics_sym.numeric.sonine`.
 
     Smooth particles (beta = -1) have no rough Sonine HCS: the MA (IHS) mu20 is returned, so that
     gamma_c is the IHS value there as in the MA; Pidduck gives 0.
     """
     if beta == -1.0 or (alpha == 1.0 and beta == 1.0):
         return float(hcs_moments(dims, "ma", alpha=alpha, beta=beta, kappa=kappa)[0])
-    try:
-        from kinetics_sym import numeric_sonine
-    except ImportError as exc:   # pragma: no cover - Sonine layer absent
-        raise ValueError("approx='sonine' needs kinetics_sym.numeric_sonine; allowed: ma") from exc
-
-    st = numeric_sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=kappa)
-    names = numeric_sonine.cumulant_names(dims)
-    func = getattr(_generated("tails"), f"mu20_sonine_{dims}")
+    st = sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=kappa)
+    names = sonine.cumulant_names(dims)
+    func = getattr(generated("tails"), f"mu20_sonine_{dims}")
     return float(func(alpha, beta, kappa, st["theta"], *(st[n] for n in names)))
 
 
@@ -133,11 +125,9 @@ def _check_tail_model(name: str, tail_model: str) -> None:
 
 
 def _gamma_w_gain(dims: str, approx: str, alpha, beta, kappa):
-    """Gain-corrected gamma_w (thesis Article 5 tails; :mod:`kinetics_sym.numeric_tails_gain`)."""
-    from kinetics_sym.numeric_tails_gain import solve_gain_balance
-
+    """Gain-corrected gamma_w (thesis Article 5 tails; :mod:`kinetics_sym.numeric.tails_gain`)."""
     d = get_dims(dims)
-    gen = _generated("tails")
+    gen = generated("tails")
     m20, m02 = hcs_moments(dims, approx, alpha=alpha, beta=beta, kappa=kappa)
     b, k = (check_param(n, v) for n, v in (("beta", beta), ("kappa", kappa)))
     R = getattr(gen, f"gamma_w_loss_ratio_{d.name}")(mu20=m20, mu02=np.where(m02 > 0, m02, 1.0))
@@ -149,7 +139,7 @@ def _gamma_w_gain(dims: str, approx: str, alpha, beta, kappa):
     out = np.full(R.shape, np.inf)
     if finite.any():
         out[finite] = solve_gain_balance(d.name, R[finite], eps[finite], limit)
-    return _finish(out)
+    return finish(out)
 
 
 def _gamma(name: str, dims: str, approx: str, alpha, beta, kappa, tail_model: str = "loss"):
@@ -158,14 +148,14 @@ def _gamma(name: str, dims: str, approx: str, alpha, beta, kappa, tail_model: st
         return _gamma_w_gain(dims, approx, alpha, beta, kappa)
     d = get_dims(dims)
     m20, m02 = hcs_moments(dims, approx, alpha=alpha, beta=beta, kappa=kappa)
-    func = getattr(_generated("tails"), f"{name}_mu_{d.name}")
+    func = getattr(generated("tails"), f"{name}_mu_{d.name}")
     # an algebraic tail needs rotational dissipation (m02 > 0); smooth particles have frozen w
     needs = (m20 > 0) if name == "gamma_c" else (m02 > 0)
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.asarray(func(mu20=np.where(m20 > 0, m20, 1.0), mu02=np.where(m02 > 0, m02, 1.0)),
                            dtype=float)
         value = np.where(needs, value, np.inf)
-    return _finish(value)
+    return finish(value)
 
 
 def _register(name: str, approx: str, text: str):
@@ -319,3 +309,11 @@ def warn_if_divergent(name: str, dims: str, approx: str = "ma", **params) -> boo
                                                        "gain-corrected gamma_w)"),
                   DivergentCumulantWarning, stacklevel=3)
     return True
+
+
+def _divergence_hook(entry, dims, params):
+    """Registry hook for every quantity tagged ``"cumulant"``: :func:`warn_if_divergent`."""
+    warn_if_divergent(entry.name, dims, approx=entry.approx, **params)
+
+
+register_hook("cumulant", _divergence_hook)

@@ -8,7 +8,7 @@ Rough HCS (first-order Sonine truncation of Article 5), variant ``"linear"`` (de
 :mod:`kinetics_sym.derive.rough_sonine` for why): at fixed theta the cumulant right-hand sides
 of the generated ODEs are affine in the cumulants, so a(theta) is one small linear solve; theta
 is the root of d ln theta/ds = 0 (xi_t* = xi_r* with Sonine-corrected rates) closest to the
-Maxwellian-approximation theta. :mod:`kinetics_sym.numeric_sonine_root` does this vectorised
+Maxwellian-approximation theta. :mod:`kinetics_sym.numeric.sonine_root` does this vectorised
 over parameter arrays, from one call of each generated right-hand side per call (a few ms per
 scalar call, ~0.2 ms per point in arrays; docs/benchmarks.md). The ``"nonlinear"`` variant solves the full system per point with
 ``scipy.optimize.fsolve`` from the Maxwellian point (theta_MA, 0, ...), falling back to the
@@ -30,11 +30,11 @@ import warnings
 import numpy as np
 
 from kinetics_sym.model import check_param, get_dims
-from kinetics_sym.numeric import register_quantity
-from kinetics_sym.numeric import theta_hcs as theta_hcs_ma
-from kinetics_sym.numeric import xi_r as xi_r_ma
-from kinetics_sym.numeric import xi_t as xi_t_ma
-from kinetics_sym.numeric_sonine_root import linear_fixed_point, rhs_functions
+from kinetics_sym.numeric.ma import theta_hcs as theta_hcs_ma
+from kinetics_sym.numeric.ma import xi_r as xi_r_ma
+from kinetics_sym.numeric.ma import xi_t as xi_t_ma
+from kinetics_sym.numeric.registry import register_quantity
+from kinetics_sym.numeric.sonine_root import linear_fixed_point, rhs_functions
 
 __all__ = [
     "BREAKDOWN_LIMIT",
@@ -164,7 +164,7 @@ def _params(alpha, beta, kappa):
 def _states(d, a, b, k, variant):
     """HCS states x (P, 1 + n) = (theta, cumulants) and theta_MA (P,) for 1-D parameters.
 
-    Linear variant: :func:`~kinetics_sym.numeric_sonine_root.linear_fixed_point`, vectorised.
+    Linear variant: :func:`~kinetics_sym.numeric.sonine_root.linear_fixed_point`, vectorised.
     Nonlinear variant: ``fsolve`` per point from (theta_MA, 0, ...), then from the linear point.
     """
     one = (lambda v: float(v[0])) if a.size == 1 else (lambda v: v)   # scalar fast path
@@ -258,21 +258,21 @@ def theta_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
 
 
 @register_quantity("a20_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine")
+                   approx="sonine", tags=("cumulant",))
 def a20_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS translational fourth cumulant a20 (Sonine approximation, Article 5)."""
     return _rough(dims, "a20", alpha, beta, kappa, variant)
 
 
 @register_quantity("a02_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine")
+                   approx="sonine", tags=("cumulant",))
 def a02_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS rotational fourth cumulant a02 (Sonine approximation, Article 5)."""
     return _rough(dims, "a02", alpha, beta, kappa, variant)
 
 
 @register_quantity("a11_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine")
+                   approx="sonine", tags=("cumulant",))
 def a11_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS translational-rotational energy correlation a11 (Sonine approximation)."""
     return _rough(dims, "a11", alpha, beta, kappa, variant)
