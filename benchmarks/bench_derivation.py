@@ -83,13 +83,13 @@ def render(results: dict) -> str:
                  f"{results['warm']:.2f} | < {TARGETS['warm']:.0f} | "
                  f"{results['warm'] / base:.1f}x |")
     lines.append(f"| baseline `python -c \"import sympy\"` | {base:.2f} | | 1x |")
-    from kinetics_sym.regenerate import MOMENT_SKIP
+    from kinetics_sym.pipeline.moments import MOMENT_SKIP
 
     skipped = sorted(o for orders in MOMENT_SKIP.values() for o in orders)
     lines += ["", "Per-stage timings and expression sizes (`sp.count_ops`) of the last run are "
               "in `tables/metadata.json`."]
     if skipped:
-        lines += ["", "The moments topic excludes `regenerate.MOMENT_SKIP` (HS (p, q, r) = "
+        lines += ["", "The moments topic excludes `pipeline.moments.MOMENT_SKIP` (HS (p, q, r) = "
                   + ", ".join(f"({p}, {q}, {r})" for p, q, r in skipped)
                   + "): each of those takes minutes and GBs to derive with the current engine "
                   "(interrupted after > 10 min under load), so they are not generated yet."]

@@ -2,8 +2,9 @@
 
 Writes kinetics_sym/generated/sonine_hcs.py and tables/sonine_hcs.{csv,tex},
 tables/sonine_smooth_hcs.{csv,tex}. Usage: python derivations/sonine.py [--tables-dir D]
+[--quiet]
 """
-from kinetics_sym.regenerate import run_script
+from kinetics_sym.pipeline import run_script
 
 if __name__ == "__main__":
     run_script(["sonine"])

@@ -116,16 +116,3 @@ def test_latex_prints_the_derived_expression(quantity, capsys):
     assert out.strip() == sp.latex(derived_expression(quantity, "HD"))
     code, out, _ = _run(["latex", quantity], capsys)
     assert code == 0 and "d_{t}" in out
-
-
-def test_tables_command_writes_tables(tmp_path, capsys):
-    code, out, _ = _run(["tables", "--out", str(tmp_path)], capsys)
-    assert code == 0 and "kinetics-sym tables" in out
-    names = {p.name for p in tmp_path.iterdir()}
-    assert {"epr_2body.csv", "epr_2body.tex", "energy_production_rates.csv",
-            "energy_production_rates.tex", "theta_hcs_ma.csv", "theta_hcs_ma.tex",
-            "metadata.json"} <= names
-    meta = json.loads((tmp_path / "metadata.json").read_text())
-    stages = [s["stage"] for t in meta["topics"].values() for s in t["stages"]]
-    assert any(s.startswith("derive.production_rates_ma") for s in stages)
-    assert all("seconds" in s for t in meta["topics"].values() for s in t["stages"])

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from kinetics_sym.regenerate import (
+from kinetics_sym.pipeline import (
     GENERATED_DIR,
     REPO_TABLES_DIR,
     build_generated,
@@ -67,7 +67,7 @@ def test_regenerate_writes_identical_files(tmp_path):
     committed = _committed(GENERATED_DIR / "production_ma.py")
     if re.search(rf"^SymPy version: {re.escape(sp.__version__)}$", committed, re.M):
         assert gen == committed
-    assert set(meta["topics"]) == set(TABLE_TOPICS)
+    assert set(meta["seconds"]) == set(TABLE_TOPICS)
 
 
 @pytest.mark.slow

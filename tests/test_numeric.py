@@ -183,7 +183,7 @@ def test_moments_match_derivation(dims, orders):
 
 def test_generated_moment_set_matches_the_regeneration_manifest():
     from kinetics_sym.generated import moments_ma_hd, moments_ma_hs
-    from kinetics_sym.regenerate import MOMENT_SKIP, moment_orders
+    from kinetics_sym.pipeline.moments import MOMENT_SKIP, moment_orders
 
     for dims, module in (("HD", moments_ma_hd), ("HS", moments_ma_hs)):
         assert module.__all__ == [f"mu_{p}_{q}_{r}" for p, q, r in moment_orders(dims)]

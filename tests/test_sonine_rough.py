@@ -147,7 +147,7 @@ def test_cli_eval_and_evolve():
 
 
 def test_sonine_module_is_byte_reproducible():
-    from kinetics_sym.regenerate import GENERATED_DIR, build_generated
+    from kinetics_sym.pipeline import GENERATED_DIR, build_generated
 
     committed = (GENERATED_DIR / "sonine_hcs.py").read_text()
     assert build_generated(["sonine"])["sonine_hcs.py"] == committed

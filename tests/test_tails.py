@@ -227,7 +227,7 @@ def test_cli_eval_and_latex(capsys):
 def test_generated_and_tables_byte_reproducible():
     import re
 
-    from kinetics_sym.regenerate import GENERATED_DIR, REPO_TABLES_DIR, build_generated, \
+    from kinetics_sym.pipeline import GENERATED_DIR, REPO_TABLES_DIR, build_generated, \
         build_tables
 
     committed = (GENERATED_DIR / "tails.py").read_text()

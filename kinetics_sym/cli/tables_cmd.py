@@ -1,7 +1,10 @@
-"""``kinetics-sym tables``: regenerate ``tables/`` (and, optionally, the generated modules).
+"""``kinetics-sym tables``: regenerate every topic's tables (and, optionally, generated modules).
 
-Writes CSV + LaTeX of Table EPR_2body, Table energy_production_rates and a theta_HCS grid, plus
-``metadata.json`` with stage timings and expression sizes (:func:`kinetics_sym.regenerate`).
+Runs the topics of :data:`kinetics_sym.pipeline.TOPICS` (all by default, ``--topic`` selects
+some) through :func:`kinetics_sym.pipeline.regenerate`: CSV + LaTeX tables and a deterministic
+``metadata.json`` (versions, file hashes, expression sizes; no timings, so that a second run on
+an unchanged tree changes no byte). Fast with a warm derivation cache; cold derivations show
+their progress on stderr (``--quiet`` silences it).
 """
 from __future__ import annotations
 
@@ -9,24 +12,35 @@ __all__ = ["register", "run"]
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("tables", help="regenerate tables/ (CSV + LaTeX + metadata)")
+    p = subparsers.add_parser("tables", help="regenerate tables/ (CSV + LaTeX + metadata) of "
+                                             "every topic")
     p.add_argument("--out", default="tables", help="output directory (default: ./tables)")
+    p.add_argument("--topic", action="append", default=None, metavar="TOPIC",
+                   help="regenerate only this topic (repeatable; default: every topic; "
+                        "see --list)")
     p.add_argument("--with-generated", action="store_true",
-                   help="also rewrite kinetics_sym/generated/ (slow for the moments topic)")
-    p.add_argument("--topics", nargs="+", default=None,
-                   help="topics (default: two_body production_rates; add moments with "
-                        "--with-generated)")
+                   help="also rebuild the generated NumPy modules (slow when cold)")
+    p.add_argument("--generated-dir", default=None,
+                   help="output directory of the generated modules (default: the package's "
+                        "kinetics_sym/generated/)")
+    p.add_argument("--list", action="store_true", help="list the topics and exit")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from kinetics_sym.regenerate import regenerate
+    from kinetics_sym.pipeline import TOPICS, regenerate
 
-    topics = args.topics or ["two_body", "production_rates"]
-    meta = regenerate(topics, tables_dir=args.out, with_generated=args.with_generated)
-    total = sum(meta["topics"][t]["total_seconds"] for t in topics)
-    print(f"kinetics-sym tables: {len(meta['changed'])} file(s) changed, "
+    if args.list:
+        for topic in TOPICS.values():
+            print(f"{topic.name:<18} {topic.description}")
+        return 0
+    result = regenerate(args.topic, tables_dir=args.out, generated_dir=args.generated_dir,
+                        with_generated=args.with_generated, quiet=args.quiet)
+    topics = list(result["seconds"])
+    total = sum(result["seconds"].values())
+    print(f"kinetics-sym tables: {len(result['changed'])} file(s) changed, "
           f"{total:.2f} s ({', '.join(topics)}) -> {args.out}")
-    for path in meta["changed"]:
+    for path in result["changed"]:
         print(f"  wrote {path}")
     return 0

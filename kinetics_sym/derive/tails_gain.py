@@ -49,7 +49,8 @@ import sympy as sp
 
 from kinetics_sym.cache import disk_cached
 from kinetics_sym.derive.collision_rules import direct_collision
-from kinetics_sym.symbols import beta, d_r, d_t, kappa
+from kinetics_sym.derive.tails import gammas_ma, mean_loss_rate, mu02, tail_dims
+from kinetics_sym.symbols import beta, d_r, d_t, kappa, theta
 
 __all__ = [
     "W",
@@ -75,12 +76,6 @@ psi = sp.Symbol("psi", positive=True)
 p = sp.Symbol("p", positive=True)
 gamma = sp.Symbol("gamma", positive=True)
 lam = sp.Symbol("lambda", positive=True)
-
-
-def _dims(dims):
-    from kinetics_sym.derive.tails import _dims as dims_of
-
-    return dims_of(dims)
 
 
 @disk_cached
@@ -131,7 +126,7 @@ def spin_contraction(dims: str = "HS"):
 
 def spin_fraction_moments(dims: str = "general") -> tuple:
     """(E[u], E[u^2]) of the coupled fraction u = |P n|^2 ~ Beta((d_t-1)/2, (d_r-d_t+1)/2)."""
-    dt, dr = _dims(dims)
+    dt, dr = tail_dims(dims)
     b, bc = (dt - 1) / sp.Integer(2), dr / sp.Integer(2)
     return sp.factor(b / bc), sp.factor(b * (b + 1) / (bc * (bc + 1)))
 
@@ -206,9 +201,7 @@ def log_moment(dims: str) -> sp.Expr:
 
 def gain_balance(dims: str):
     """F(gamma) = (mu02/d_r)(gamma - 1) - K (1 - G(gamma)); its root > 1 is gamma_w (gain)."""
-    from kinetics_sym.derive.tails import mean_loss_rate, mu02
-
-    dt, dr = _dims(dims)
+    dt, dr = tail_dims(dims)
     G = gain_average_general() if dims == "general" else gain_average(dims)
     if dims == "general":
         G = G.subs({d_t: dt, d_r: dr})
@@ -234,9 +227,6 @@ def quasi_smooth_limit(dims: str = "general") -> dict:
     G to O(z^2), z = 1 - lambda^2 = eps (2 - eps), the balance p - R (1 - G) is O(eps); its
     eps^1 coefficient vanishes at p = 2 + E[u]/E[u^2]. Returns ``{"R_inf", "gamma"}``.
     """
-    from kinetics_sym.derive.tails import gammas_ma
-    from kinetics_sym.symbols import theta
-
     eps = sp.Symbol("epsilon", positive=True)
     Eu, Eu2 = spin_fraction_moments(dims)
     if dims == "general":

@@ -1,7 +1,4 @@
-"""Sonine topic of the regeneration pipeline: ``generated/sonine_hcs.py`` and its tables.
-
-Kept beside :mod:`kinetics_sym.regenerate` (which dispatches the ``sonine`` topic here) so the
-Sonine code generation is one clearly separated unit.
+"""Topic ``sonine``: ``generated/sonine_hcs.py`` and the Sonine HCS tables (Articles 2 and 5).
 
 Generated functions (NumPy, one per expression):
 
@@ -12,40 +9,41 @@ Generated functions (NumPy, one per expression):
   a00_1])``, the right-hand sides of the Sonine ODEs (:func:`derive.rough_sonine.rough_evolution`),
   from which the numeric layer builds the HCS (affine in the cumulants at fixed theta for the
   linear variant), the Jacobian and the time integration.
+
+Tables: ``sonine_hcs.{csv,tex}`` (rough HCS: theta, cumulants and the largest real part of the
+linearised spectrum on an (alpha, beta) grid) and ``sonine_smooth_hcs.{csv,tex}`` (smooth a2, a3
+by variant), both evaluated by the numeric layer.
 """
 from __future__ import annotations
 
-import importlib
 import io
 
 from kinetics_sym.codegen import generate_module
+from kinetics_sym.derive import rough_sonine as rough
+from kinetics_sym.derive import smooth
+from kinetics_sym.pipeline.registry import Stages, Topic, register_topic
 from kinetics_sym.symbols import a00_1, a02, a11, a20, alpha, beta, kappa, theta
 
-__all__ = ["sonine_module", "sonine_tables", "SONINE_TABLE_POINTS"]
+__all__ = ["TOPIC", "build_generated", "build_tables", "SONINE_TABLE_POINTS"]
 
 _DIMS = ("HD", "HS")
 
 
-def _derive(name: str):
-    return importlib.import_module(f"kinetics_sym.derive.{name}")
-
-
-def sonine_module(timer) -> str:
-    smooth = _derive("smooth")
-    rough = _derive("rough_sonine")
+def build_generated(stages: Stages) -> dict[str, str]:
+    """``sonine_hcs.py``."""
     exprs, docs, args = {}, {}, {}
     for dims in _DIMS:
         for variant in ("linear", "linear_a2"):
-            hcs = timer.run(f"derive.smooth_hcs[{dims},{variant}]", smooth.smooth_hcs, dims,
-                            variant)
+            hcs = stages.run(f"derive.smooth_hcs[{dims},{variant}]", smooth.smooth_hcs, dims,
+                             variant)
             exprs[f"a2_hcs_{variant}_{dims}"] = hcs["a2"]
             docs[f"a2_hcs_{variant}_{dims}"] = (f"Smooth HCS a2, variant {variant}, {dims} "
                                                 "(Eq. hierarchy_moms_IHS, Sonine).")
             if variant == "linear":
                 exprs[f"a3_hcs_linear_{dims}"] = hcs["a3"]
                 docs[f"a3_hcs_linear_{dims}"] = f"Smooth HCS a3, variant linear, {dims}."
-        coeffs = timer.run(f"derive.smooth_hcs_quadratic_coefficients[{dims}]",
-                           smooth.smooth_hcs_quadratic_coefficients, dims)
+        coeffs = stages.run(f"derive.smooth_hcs_quadratic_coefficients[{dims}]",
+                            smooth.smooth_hcs_quadratic_coefficients, dims)
         for i, c in enumerate(coeffs):
             exprs[f"a2_quad_c{i}_{dims}"] = c
             docs[f"a2_quad_c{i}_{dims}"] = (f"Coefficient of a2^{i} in d a2/ds, variant "
@@ -55,17 +53,18 @@ def sonine_module(timer) -> str:
     for dims in _DIMS:
         state = (a20, a02, a11) + ((a00_1,) if dims == "HS" else ())
         for variant in rough.VARIANTS:
-            rhs = timer.run(f"derive.rough_evolution[{dims},{variant}]", rough.rough_evolution,
-                            dims, variant)
+            rhs = stages.run(f"derive.rough_evolution[{dims},{variant}]", rough.rough_evolution,
+                             dims, variant)
             for var, expr in rhs.items():
                 name = f"rhs_{variant}_{dims}_{var}"
                 exprs[name] = expr
                 args[name] = (alpha, beta, kappa, theta) + state
                 docs[name] = (f"d {var}/ds of the rough Sonine ODEs, variant {variant}, {dims} "
                               "(reduced BE, Eq. red_BE_IRHS_free).")
-    return timer.run("codegen.generate_module[sonine_hcs]", generate_module, exprs, args,
-                     title="Sonine approximation: smooth HCS a2/a3 and rough Sonine ODEs.",
-                     docs=docs, regenerate="python derivations/sonine.py")
+    text = stages.run("codegen.generate_module[sonine_hcs]", generate_module, exprs, args,
+                      title="Sonine approximation: smooth HCS a2/a3 and rough Sonine ODEs.",
+                      docs=docs, regenerate="python derivations/sonine.py")
+    return {"sonine_hcs.py": text}
 
 
 #: (dims, kappa, alphas, betas) of the HCS table.
@@ -74,7 +73,7 @@ _ALPHAS = (0.9, 0.7, 0.5)
 _BETAS = (-0.5, 0.0, 0.5, 1.0)
 
 
-def sonine_tables(timer) -> dict:
+def build_tables(stages: Stages) -> dict[str, str]:
     """tables/sonine_hcs.{csv,tex} (rough) and tables/sonine_smooth_hcs.{csv,tex}."""
     from kinetics_sym import numeric_sonine as ns
 
@@ -95,7 +94,7 @@ def sonine_tables(timer) -> dict:
                                  h["max_re_eig"]))
         return rows
 
-    rows = timer.run("numeric.sonine_hcs_table", rough_rows)
+    rows = stages.run("numeric.sonine_hcs_table", rough_rows)
     csv = io.StringIO()
     csv.write("dims,kappa,alpha,beta,theta_ma,theta_sonine,a20,a02,a11,a00_1,max_re_eigenvalue\n")
     for r in rows:
@@ -120,7 +119,7 @@ def sonine_tables(timer) -> dict:
                              ns.a2_hcs(dims, alpha=a), ns.a3_hcs(dims, alpha=a)))
         return rows
 
-    srows = timer.run("numeric.sonine_smooth_table", smooth_rows)
+    srows = stages.run("numeric.sonine_smooth_table", smooth_rows)
     scsv = io.StringIO()
     scsv.write("dims,alpha,a2_linear_a2,a2_quadratic_a2,a2_linear,a3_linear\n")
     for r in srows:
@@ -137,4 +136,14 @@ def sonine_tables(timer) -> dict:
             "sonine_smooth_hcs.csv": scsv.getvalue(), "sonine_smooth_hcs.tex": stex.getvalue()}
 
 
-_ = (beta, kappa)
+
+TOPIC = register_topic(Topic(
+    name="sonine",
+    description="Sonine approximation: smooth HCS a2/a3 and the rough Sonine ODEs (thesis "
+                "Articles 2 and 5).",
+    build_generated=build_generated,
+    build_tables=build_tables,
+    generated=("sonine_hcs.py",),
+    tables=("sonine_hcs.csv", "sonine_hcs.tex", "sonine_smooth_hcs.csv",
+            "sonine_smooth_hcs.tex"),
+))
