@@ -84,7 +84,7 @@ def find_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 #: cycles that exist and are being removed (issue 8: breaking the derive/tails cycle); each entry
 #: must be deleted together with its cycle
-KNOWN_CYCLES = [["kinetics_sym.derive.tails", "kinetics_sym.derive.tails_gain"]]
+KNOWN_CYCLES: list[list[str]] = []
 
 
 def test_no_import_cycles():
