@@ -142,10 +142,13 @@ def test_sigma_follows_the_collision_kernel(d_t):
 
 @pytest.mark.parametrize("dims", [(2, 1), (3, 3)])
 def test_leads_faster_than_the_scale_get_exact_extra_trials(dims):
-    """With v_m forced far below max|v| the acceptance per event is still <|g|>/(2 v_m).
+    """With v_m forced far below max|v| the acceptance per event is still <|g|>/(2 v_m),
+    within this test's resolution (about 0.8%, 1 SD).
 
     Elastic smooth gas (stationary Maxwellian); the expectation is the exact pair average
-    <|v_i - v_j|> over all pairs of the state, independent of the thinning.
+    <|v_i - v_j|> over all pairs of the state, independent of the thinning. The extra trials
+    are not exact (docs/dsmc.md, Algorithm item 2): a long run of this setup (HD, 4000 steps)
+    gives 0.9932 +- 0.0008 of the exact acceptance, a bias this test cannot resolve.
     """
     d_t, d_r = dims
     v, _ = _state(d_t, d_r, False, n=1500, seed=4)
