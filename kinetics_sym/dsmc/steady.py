@@ -178,9 +178,10 @@ def steady_statistics(values_per_replica) -> dict:
     sem_tau = math.sqrt(var * tau / n) if dof > 0 else nan
     if means.size >= MIN_REPLICAS_FOR_REPLICA_SEM:
         sem = sem_rep
-    else:  # few replicas: tau_int from a short window is itself uncertain; take the larger
-        sem = max(x for x in (sem_tau, sem_rep, _batch_means_sem(arrs[0]) if means.size == 1
-                              else nan) if math.isfinite(x)) if math.isfinite(sem_tau) else nan
+    else:  # few replicas: tau_int from a short window is itself uncertain; take the largest
+        cands = [sem_tau, sem_rep] + ([_batch_means_sem(arrs[0])] if means.size == 1 else [])
+        finite = [x for x in cands if math.isfinite(x)]
+        sem = max(finite) if finite else nan
     return {"mean": mean, "sem": float(sem), "sem_replicas": sem_rep, "sem_tau": float(sem_tau),
             "tau_int": tau, "n_records": n, "n_eff": n / tau}
 
