@@ -258,13 +258,16 @@ def _w_hist(dims, a, b, N, replicas, s_max, s_from, seed=1, tmp=None):
 
 
 def _slope(h, window):
-    """-d log P_w/d log w over the window, and its standard error from the replica SEMs of
-    the bins (weighted least squares)."""
+    """-d log P_w/d log w over the window (least squares, as derivations/validate_hcs.py), and
+    its standard error propagated from the replica SEMs of the bins."""
     x = np.sqrt(h.bin_lo * h.bin_hi).to_numpy()
     pdf, sem = h.pdf_steady.to_numpy(), h.pdf_steady_sem.to_numpy()
     m = (x > window[0]) & (x < window[1]) & (pdf > 0) & (sem > 0)
-    coef, cov = np.polyfit(np.log(x[m]), np.log(pdf[m]), 1, w=pdf[m] / sem[m], cov="unscaled")
-    return -coef[0], float(np.sqrt(cov[0, 0]))
+    lx = np.log(x[m])
+    dx = lx - lx.mean()
+    slope = -float(dx @ np.log(pdf[m]) / (dx @ dx))
+    se = float(np.sqrt(np.sum(dx ** 2 * (sem[m] / pdf[m]) ** 2)) / (dx @ dx))
+    return slope, se
 
 
 def _w_slope(dims, a, b, N, replicas, s_max, s_from, window, seed=1, tmp=None):
