@@ -37,15 +37,14 @@ def test_long_strong_cooling_keeps_acceptance_and_removes_drift(tmp_path):
     Without the drift removal the round-off momentum grows like exp(zeta* s) relative to the
     thermal speed, dominates max|v| after s ~ 75, and the acceptance collapses (a run to s = 100
     did not finish in 10 min, against 8 s for s = 300 with the removal). Throughput is tracked
-    here by the candidate events per accepted collision (deterministic given the seed) and by
-    the wall rate per core; both must stay within 2x of a run to s = 10.
+    here by the candidate events per accepted collision (deterministic given the seed, so the
+    check is not a timed test): it must stay within 2x of a run to s = 10. Wall-clock rates are
+    measured in benchmarks/bench_dsmc.py, not here.
     """
     short, _, _ = _free(tmp_path, "short", 0.1, s=10.0, every=5.0)
     long_, df, resc = _free(tmp_path, "long", 0.1, s=300.0, every=5.0)
     assert 300.0 <= long_["final"]["s"] < 300.2  # ends with the step that crosses s = 300
     assert long_["acceptance_ratio"] > 0.5 * short["acceptance_ratio"]
-    assert (long_["collisions_per_second_per_core"]
-            > 0.5 * short["collisions_per_second_per_core"])
     # the drift removed at each rescale stays at round-off, relative to the thermal speed
     assert long_["max_drift"] < 1e-12
     assert resc["drift"].max() == long_["max_drift"]
