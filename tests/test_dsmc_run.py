@@ -79,7 +79,7 @@ def test_killed_run_resumes_bit_for_bit(tmp_path):
     raw["observables"]["every"] = 0.25
     scene = tmp_path / "scene.toml"
     _write_toml(scene, raw)
-    cmd = [sys.executable, "-m", "kinetics_sym.cli.main", "dsmc", str(scene), "--no-progress"]
+    cmd = [sys.executable, "-m", "kinetics_sym.cli.main", "dsmc", str(scene), "--quiet"]
     subprocess.run(cmd + ["--out", str(tmp_path / "ref")], check=True, capture_output=True)
     proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "cut")], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)

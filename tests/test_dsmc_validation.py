@@ -31,7 +31,7 @@ def _scene(dims="HD", kappa=0.5, alpha=0.9, beta=0.0, driving=None, initial=None
             "collisions": {"alpha": alpha, "beta": beta},
             "driving": driving or {"type": "none"},
             "initial": initial or {"type": "maxwellian", "T": 1.0, "theta": 1.0},
-            "run": {"N": N, "seed": seed, "replicas": replicas, "collision_prob": prob,
+            "run": {"N": N, "seed": seed, "replicas": replicas,
                     "batch_prob": prob,
                     **(run or {})},
             "observables": obs}

@@ -1,4 +1,4 @@
-"""``kinetics-sym dsmc SCENE --out DIR [--resume]``: run a DSMC scene (thin wrapper)."""
+"""``kinetics-sym dsmc SCENE --out DIR [--resume] [--quiet]``: run a DSMC scene (thin wrapper)."""
 from __future__ import annotations
 
 import json
@@ -15,7 +15,8 @@ def register(subparsers) -> None:
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--resume", action="store_true",
                    help="resume from the checkpoints in DIR")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--quiet", "--no-progress", dest="quiet", action="store_true",
+                   help="no progress display on stderr")
     p.set_defaults(func=run_dsmc_command)
 
 
@@ -23,7 +24,7 @@ def run_dsmc_command(args) -> int:
     from kinetics_sym.dsmc import load_scene, run_scene
 
     scene = load_scene(args.scene)
-    summary = run_scene(scene, args.out, resume=args.resume, progress=not args.no_progress)
+    summary = run_scene(scene, args.out, resume=args.resume, progress=not args.quiet)
     brief = {k: summary[k] for k in ("collisions_per_second", "wall_time_s", "bound_violations")}
     brief["final"] = summary["final"]
     print(json.dumps(brief, indent=2))

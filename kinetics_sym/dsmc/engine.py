@@ -32,7 +32,7 @@ from kinetics_sym.dsmc.collisions import (
     collide_step,
     refresh_bound,
 )
-from kinetics_sym.dsmc.driving import apply_driving, driving_in_sim_units
+from kinetics_sym.dsmc.driving import apply_driving, default_dt_drive, driving_in_sim_units
 from kinetics_sym.dsmc.io import load_state
 from kinetics_sym.dsmc.observables import compute_observables, histogram_counts
 from kinetics_sym.dsmc.scene import Driving, Scene
@@ -129,6 +129,8 @@ class Branch:
         self.log_scale = 0.0
         self.s_rescaled = 0.0
         self.acc_ratio = 0.1
+        self.t_drive = 0.0    # time up to which the driving has been applied
+        self.s_rate = 0.5     # measured ds/dt in driven phases (aims stages at s targets)
         self.phase = 0
         self.n_records = 0
         self.records: list[dict] = []
@@ -201,32 +203,75 @@ class Branch:
         self.s_rescaled = self.s
         self.rescalings.append((self.s, self.t, f))
 
-    def _step(self, t_target: float | None) -> None:
+    def _step(self, t_target: float | None, s_target: float | None = None) -> None:
+        if self._sim_driving().type != "none":
+            self._driven_stage(t_target, s_target)
+            return
         sc, st = self.scene, self.state
-        drv = self._sim_driving()
-        driven = drv.type != "none"
         scale = math.exp(self.log_scale)
-        bound = st.bound
-        dt_c = self._dt_unit * scale / bound
-        # driven: a time step of the splitting; free: only a batch (exact at any size)
-        prob = sc.collision_prob if driven else sc.batch_prob
-        m = max(1, int(math.ceil(0.5 * prob * sc.N / self.acc_ratio)))
+        dt_c = self._dt_unit * scale / st.bound
+        # undriven: only a batch, exact at any size
+        m = max(1, int(math.ceil(0.5 * sc.batch_prob * sc.N / self.acc_ratio)))
         if t_target is not None:
             m = max(1, min(m, int(math.ceil((t_target - self.t) / dt_c))))
-        acc, viol = collide_step(self.model, st, self.rng, m, flush=driven)
+        self._collide(m, dt_c, flush=False)
+        if self.s - self.s_rescaled >= RESCALE_EVERY_S:
+            self._flush()
+            self._rescale()
+
+    def _collide(self, m: int, dt_c: float, flush: bool) -> None:
+        acc, viol = collide_step(self.model, self.state, self.rng, m, flush=flush)
         self.n_acc += acc
         self.n_acc_total += acc
         self.n_cand += m
         self.violations += viol
         self.acc_ratio = 0.9 * self.acc_ratio + 0.1 * max(acc / m, 1e-3)
         self.t += m * dt_c
-        if driven:
-            apply_driving(drv, st.v, st.w, m * dt_c, self.rng, sc.d_t, sc.d_r, sc.kappa,
-                          scale=scale)
+
+    # ----------------------------------------------------------------------------- driving
+    def _driven_stage(self, t_target: float | None, s_target: float | None) -> None:
+        """One Strang step D(h/2) C(h) D(h/2) on the driving clock (docs/dsmc.md, Driving).
+
+        The closing half-step is merged with the next stage's opening one, and applied on its
+        own only at a synchronisation point (:meth:`_sync_drive`: records, phase ends). The
+        collisions run in batches of ``batch_prob`` without touching the other particles; the
+        O(N) speed and v_max refresh follows each driving sub-step only.
+        """
+        sc, st = self.scene, self.state
+        drv = self._sim_driving()
+        h = sc.dt_drive if sc.dt_drive is not None else default_dt_drive(drv)
+        if t_target is not None:
+            h = min(h, t_target - self.t)
+        if s_target is not None:  # aim just past the s target with the measured ds/dt
+            h = min(h, max(1.02 * (s_target - self.s) / self.s_rate, h / 16.0))
+        self._drive_to(self.t + 0.5 * h)
+        t0, n0 = self.t, self.n_acc
+        scale = math.exp(self.log_scale)
+        t_end = t0 + h
+        while self.t < t_end - 1e-12:
+            dt_c = self._dt_unit * scale / st.bound
+            m = max(1, int(math.ceil(0.5 * sc.batch_prob * sc.N / self.acc_ratio)))
+            m = max(1, min(m, int(math.ceil((t_end - self.t) / dt_c))))
+            self._collide(m, dt_c, flush=False)
+        self._flush()
+        if self.n_acc - n0 >= 100:
+            self.s_rate = (self.n_acc - n0) / sc.N / (self.t - t0)
+
+    def _drive_to(self, t_new: float) -> None:
+        """Apply the current driving from ``t_drive`` to ``t_new`` (one exact sub-step)."""
+        dt = t_new - self.t_drive
+        if dt > 0.0:
+            sc, st = self.scene, self.state
+            apply_driving(self._sim_driving(), st.v, st.w, dt, self.rng, sc.d_t, sc.d_r,
+                          sc.kappa, scale=math.exp(self.log_scale))
             refresh_bound(st)
-        elif self.s - self.s_rescaled >= RESCALE_EVERY_S:
-            self._flush()
-            self._rescale()
+        self.t_drive = t_new
+
+    def _sync_drive(self) -> None:
+        """Close the Strang step: bring the driving clock to the collision clock."""
+        if self._sim_driving().type != "none":
+            self._drive_to(self.t)
+        self.t_drive = self.t
 
     def _flush(self) -> None:
         if self.state.pending is not None:
@@ -261,13 +306,18 @@ class Branch:
                     cur = self.t if kind == "t" else self.s
                     if cur >= target - 1e-12:
                         break
-                tt = None
+                tt = ss = None
                 if end_kind == "t":
                     tt = end_val
+                else:
+                    ss = end_val
                 if kind == "t":
                     tt = target if tt is None else min(tt, target)
-                self._step(tt)
+                elif kind == "s":
+                    ss = target if ss is None else min(ss, target)
+                self._step(tt, ss)
             self._flush()
+            self._sync_drive()
             cur_end = self.t if end_kind == "t" else self.s
             if kind is not None and (self.t if kind == "t" else self.s) >= target - 1e-12:
                 self.wall += time.perf_counter() - t0
@@ -282,10 +332,21 @@ class Branch:
                         ["T", "theta"] if not sc.smooth else ["T"], self.state.v, self.state.w,
                         sc.d_t, sc.d_r, sc.kappa, math.exp(self.log_scale), sc.T_ref)
                     self.n_acc, self.t, self.s_rescaled = 0, 0.0, 0.0
+                self.t_drive = self.t
+                was_driven = self._sim_driving().type != "none"
                 self.phase += 1
                 if self.phase >= len(self.phases):
                     self.finished = True
+                elif was_driven and self._sim_driving().type == "none":
+                    self._zero_momentum()
         self.wall += time.perf_counter() - t0
+
+    def _zero_momentum(self) -> None:
+        """Remove the centre-of-mass velocity on entering an undriven phase (after a bath that
+        does not conserve momentum); collisions conserve it, and rescaling would amplify it."""
+        v = self.state.v
+        v -= v.mean(axis=1, keepdims=True)
+        refresh_bound(self.state)
 
     def _emit(self, on_record) -> None:
         if self._sim_driving().type == "none":
@@ -299,7 +360,7 @@ class Branch:
         """Arrays and JSON meta describing this branch exactly (for bit-for-bit resume)."""
         meta = {k: getattr(self, k) for k in (
             "n_acc", "n_acc_total", "n_cand", "violations", "t", "log_scale", "s_rescaled",
-            "acc_ratio", "phase", "n_records", "records", "rescalings", "wall", "finished",
+            "acc_ratio", "t_drive", "s_rate", "phase", "n_records", "records", "rescalings", "wall", "finished",
             "quench_state", "label")}
         meta["v_max"] = self.state.v_max
         meta["extra_trials"] = self.state.extra_trials
@@ -315,6 +376,8 @@ class Branch:
                   "s_rescaled", "acc_ratio", "phase", "n_records", "records", "wall",
                   "finished", "quench_state", "label"):
             setattr(self, k, meta[k])
+        self.t_drive = meta.get("t_drive", self.t)
+        self.s_rate = meta.get("s_rate", 0.5)
         self.rescalings = [tuple(x) for x in meta["rescalings"]]
         self.state.v_max = meta["v_max"]
         self.state.extra_trials = meta.get("extra_trials", 0)

@@ -3,14 +3,12 @@ from __future__ import annotations
 
 import json
 import os
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 __all__ = ["CsvAppender", "write_json_atomic", "save_checkpoint", "load_checkpoint",
-           "save_state", "load_state", "Progress", "truncate_csv"]
+           "save_state", "load_state", "truncate_csv"]
 
 
 def _fmt(x) -> str:
@@ -101,37 +99,3 @@ def load_state(path: str | Path) -> tuple[np.ndarray, np.ndarray | None, dict]:
                          "directory containing final_state.npz, or such a file")
     arrays, meta = load_checkpoint(path)
     return arrays["v"], arrays.get("w"), meta
-
-
-class Progress:
-    """Progress bar on stderr, shown when stderr is a terminal or the run is long (> 5 s)."""
-
-    def __init__(self, label: str = "dsmc", enabled: bool = True):
-        self.label, self.enabled = label, enabled
-        self.t0 = time.perf_counter()
-        self.tty = sys.stderr.isatty()
-        self.last_print, self.last_decile = 0.0, -1
-
-    def update(self, frac: float) -> None:
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        el = now - self.t0
-        frac = min(max(frac, 0.0), 1.0)
-        eta = el * (1 - frac) / frac if frac > 0 else float("nan")
-        if self.tty:
-            if now - self.last_print < 0.2 and frac < 1:
-                return
-            bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r{self.label} [{bar:<30}] {100 * frac:5.1f}% "
-                             f"{el:7.1f}s eta {eta:7.1f}s")
-            sys.stderr.flush()
-        elif el > 5.0 and int(10 * frac) > self.last_decile:
-            self.last_decile = int(10 * frac)
-            sys.stderr.write(f"{self.label}: {100 * frac:5.1f}% after {el:.1f}s "
-                             f"(eta {eta:.1f}s)\n")
-        self.last_print = now
-
-    def close(self) -> None:
-        if self.enabled and self.tty:
-            sys.stderr.write("\n")

@@ -27,7 +27,6 @@ import numpy as np
 from kinetics_sym.dsmc.engine import Branch
 from kinetics_sym.dsmc.io import (
     CsvAppender,
-    Progress,
     load_checkpoint,
     load_state,
     save_checkpoint,
@@ -37,6 +36,7 @@ from kinetics_sym.dsmc.io import (
 )
 from kinetics_sym.dsmc.observables import HIST_EDGES, reference_counts
 from kinetics_sym.dsmc.scene import Driving, Scene
+from kinetics_sym.progress import progress as progress_bar
 
 __all__ = [
     "check_resume",
@@ -133,8 +133,10 @@ def _run_replica(scene: Scene, r: int, out: str, resume: bool, progress: bool = 
     else:
         csv_path.unlink(missing_ok=True)
     writer = CsvAppender(csv_path, _columns(scene))
-    bar = Progress(enabled=progress)
     total = _expected_records(scene) * len(labels)
+    n_done = sum(len(d["records"]) for d in done) + (len(current.records) if current else 0)
+    bar = progress_bar(total=total, initial=n_done, desc="dsmc", unit="record",
+                       quiet=not progress)
     last_ckpt = [time.perf_counter()]
 
     def save(branch: Branch | None) -> None:
@@ -149,8 +151,7 @@ def _run_replica(scene: Scene, r: int, out: str, resume: bool, progress: bool = 
 
     def on_record(row: dict) -> None:
         writer.append(row)
-        nrec = sum(len(d["records"]) for d in done) + len(current.records)
-        bar.update(nrec / max(total, 1))
+        bar.update(1)
 
     try:
         while bi < len(labels):
@@ -224,7 +225,9 @@ def run_scene(scene: Scene, out: str | Path, resume: bool = False,
               progress: bool | None = None) -> dict:
     """Run a scene (all replicas, in parallel across cores) and write the outputs to ``out``.
 
-    Returns the summary dict (also written to ``out/summary.json``).
+    ``progress``: a tqdm display on stderr (:func:`kinetics_sym.progress.progress`; a bar on a
+    terminal, sparse lines otherwise); False (the CLI's ``--quiet``) or ``$KINETICS_SYM_QUIET``
+    silences it. Returns the summary dict (also written to ``out/summary.json``).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -253,14 +256,14 @@ def run_scene(scene: Scene, out: str | Path, resume: bool = False,
         with mp.get_context("fork").Pool(workers) as pool:
             job = pool.map_async(_worker, [(scene, r, str(out), resume, False)
                                            for r in range(scene.replicas)])
-            bar = Progress(enabled=progress)
             total = _expected_records(scene) * len(_branch_labels(scene)) * scene.replicas
-            while not job.ready():
-                job.wait(1.0)
-                rows = sum(max(0, _count_lines(out / "replicas" / f"r{r:03d}.csv") - 1)
-                           for r in range(scene.replicas))
-                bar.update(rows / max(total, 1))
-            bar.close()
+            with progress_bar(total=total, desc=f"dsmc x{scene.replicas}", unit="record",
+                              quiet=not progress) as bar:
+                while not job.ready():
+                    job.wait(1.0)
+                    rows = sum(max(0, _count_lines(out / "replicas" / f"r{r:03d}.csv") - 1)
+                               for r in range(scene.replicas))
+                    bar.update(min(rows, total) - bar.n)
             results = job.get()
         _write_ensemble_csv(scene, out, results)
     wall = time.perf_counter() - t0

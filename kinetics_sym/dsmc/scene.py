@@ -39,6 +39,9 @@ class Driving:
     ``splitting`` with eps = 0 is the translational stochastic thermostat (thesis Eq.
     ``BFPE_epsilon_ST``); ``langevin`` is the drag xi(v) = xi0 (1 + gamma m v^2/T_b) with the
     fluctuation-dissipation noise (thesis Eq. ``LE_NLD``); gamma = 0 is linear drag.
+    ``rotational_bath`` (Langevin, rough particles): the bath also acts on the angular velocities
+    with the linear drag xi0 and noise at T_b (default false: translational only, as in the
+    thesis).
     """
 
     type: str = "none"
@@ -47,6 +50,7 @@ class Driving:
     xi0: float = 1.0
     gamma: float = 0.0
     T_b: float = 1.0
+    rotational_bath: bool = False
 
     @property
     def T_ref(self) -> float | None:
@@ -71,7 +75,7 @@ class Scene:
     seed: int = 1
     replicas: int = 1
     workers: int | None = None
-    collision_prob: float = 0.02
+    dt_drive: float | None = None
     batch_prob: float = 0.05
     record: list = field(default_factory=lambda: ["T", "theta", "a20", "a02", "a11"])
     every: float | None = 0.5
@@ -145,7 +149,15 @@ def parse_driving(sec: dict, name: str = "driving", smooth: bool = False) -> Dri
         d.xi0 = check_param("xi0", sec.get("xi0", 1.0))
         d.gamma = check_param("gamma", sec.get("gamma", 0.0))
         d.T_b = check_param("T_b", sec.get("T_b", 1.0))
-    unknown = set(sec) - {"type", "T_wn", "eps", "xi0", "gamma", "T_b"}
+        rb = sec.get("rotational_bath", False)
+        if not isinstance(rb, bool):
+            raise ValueError(f"{name}.rotational_bath={rb!r} is not allowed; allowed values: "
+                             "true, false")
+        if rb and smooth:
+            raise ValueError(f"{name}.rotational_bath=True is not allowed for smooth particles "
+                             "(beta=-1: no rotational degrees of freedom); allowed: false")
+        d.rotational_bath = rb
+    unknown = set(sec) - {"type", "T_wn", "eps", "xi0", "gamma", "T_b", "rotational_bath"}
     if unknown:
         raise ValueError(f"unknown key(s) in [{name}]: {sorted(unknown)}")
     return d
@@ -212,7 +224,16 @@ def parse_scene(raw: dict, source: str | None = None) -> Scene:
     sc.seed = int(run.get("seed", 1))
     sc.replicas = _int("replicas", run.get("replicas", 1))
     sc.workers = None if run.get("workers") is None else _int("replicas", run["workers"])
-    sc.collision_prob = check_param("collision_prob", run.get("collision_prob", 0.02))
+    if "collision_prob" in run:
+        raise ValueError(f"run.collision_prob={run['collision_prob']!r} is no longer a "
+                         "parameter; allowed: run.dt_drive (the driving step, in t) and "
+                         "run.batch_prob (collision batches, all phases)")
+    if run.get("dt_drive") is not None:
+        dtd = run["dt_drive"]
+        if isinstance(dtd, bool) or not isinstance(dtd, (int, float)) or not 0 < dtd <= 1:
+            raise ValueError(f"run.dt_drive={dtd!r} is out of range; allowed range: (0, 1] "
+                             "(reduced time t = nu_ref t)")
+        sc.dt_drive = float(dtd)
     sc.batch_prob = check_param("batch_prob", run.get("batch_prob", 0.05))
     cpp, tim = run.get("collisions_per_particle"), run.get("time")
     if (cpp is None) == (tim is None):
