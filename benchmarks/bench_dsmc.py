@@ -26,14 +26,54 @@ from kinetics_sym.dsmc.collisions_loop import collide_pairs_loop
 from kinetics_sym.dsmc.engine import Branch
 from kinetics_sym.dsmc.protocols import phases_for
 
-__all__ = ["bench_case", "loop_rate", "main", "measure_memory"]
+__all__ = ["bench_case", "bench_driven", "loop_rate", "main", "measure_memory"]
+
+#: driven cases of :func:`bench_driven`: (label, driving table, beta)
+DRIVEN_CASES = (
+    ("free cooling, rough", {"type": "none"}, 0.0),
+    ("free cooling, smooth", {"type": "none"}, -1.0),
+    ("splitting eps = 0.5, rough", {"type": "splitting", "T_wn": 1.0, "eps": 0.5}, 0.0),
+    ("Langevin xi0 = 0.445, smooth", {"type": "langevin", "xi0": 0.445}, -1.0),
+    ("Langevin xi0 = 0.445, rough, rotational bath",
+     {"type": "langevin", "xi0": 0.445, "rotational_bath": True}, 0.0),
+)
 
 
-def _scene(dims, beta, record, n, cpp, every=0.5):
-    return parse_scene({"particles": {"dims": dims, "kappa": 0.4},
+def _scene(dims, beta, record, n, cpp, every=0.5, driving=None, kappa=0.4):
+    return parse_scene({"particles": {"dims": dims, "kappa": kappa},
                         "collisions": {"alpha": 0.9, "beta": beta},
+                        "driving": driving or {"type": "none"},
                         "run": {"N": n, "collisions_per_particle": cpp, "seed": 1},
                         "observables": {"record": list(record), "every": every}})
+
+
+def bench_driven(dims, reps=5, n=100000, cpp=4.0) -> dict:
+    """Accepted collisions per wall second of free cooling and driven scenes, interleaved.
+
+    Each repetition runs every case of :data:`DRIVEN_CASES` once (uniform particles, kappa =
+    1/2 for HD and 2/5 for HS, alpha = 0.9, records of T every 0.5 in s, default ``dt_drive``),
+    so the driven/free ratios of one repetition are measured under the same load; the medians
+    of the rates and of the per-repetition ratios are returned.
+    """
+    rates = {lab: [] for lab, _, _ in DRIVEN_CASES}
+    ratios = {lab: [] for lab, _, _ in DRIVEN_CASES}
+    loads = []
+    for r in range(reps):
+        got = {}
+        for lab, drv, beta in DRIVEN_CASES:
+            sc = _scene(dims, beta, ("T",), n, cpp, driving=drv,
+                        kappa=0.5 if dims == "HD" else 0.4)
+            br = Branch(sc, np.random.default_rng(r), phases_for(sc))
+            t0 = time.perf_counter()
+            br.run()
+            got[lab] = br.n_acc_total / (time.perf_counter() - t0)
+            rates[lab].append(got[lab])
+        for lab, _, beta in DRIVEN_CASES:
+            base = got["free cooling, smooth" if beta == -1.0 else "free cooling, rough"]
+            ratios[lab].append(got[lab] / base)
+        loads.append(os.getloadavg()[0])
+    return {lab: (statistics.median(rates[lab]), statistics.median(ratios[lab]))
+            for lab in rates} | {"load": statistics.median(loads)}
 
 
 def loop_rate(br: Branch, steps: int = 2) -> tuple[float, float, float]:
@@ -109,11 +149,25 @@ def measure_memory(dims, beta, record, n=100000) -> tuple[float, float]:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
+    ap.add_argument("--driven", action="store_true",
+                    help="only the driven-scene throughput table")
     args = ap.parse_args(argv)
     reps = 3 if args.quick else 7
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}, NumPy {np.__version__}, "
           f"load average at start {os.getloadavg()[0]:.2f}")
+    print("\n| case (N = 1e5, alpha = 0.9, default dt_drive) | HD collisions/s | HD / free "
+          "cooling | HS collisions/s | HS / free cooling |")
+    print("|---|---|---|---|---|")
+    res = {d: bench_driven(d, reps=max(3, reps - 2)) for d in ("HD", "HS")}
+    for lab, _, beta in DRIVEN_CASES:
+        print(f"| {lab} | " + " | ".join(f"{res[d][lab][0]:.3g} | {res[d][lab][1]:.2f}x"
+                                         for d in ("HD", "HS")) + " |")
+    print(f"(ratios: median over repetitions of driven/free cooling of the same particles, "
+          f"rough or smooth, in the same repetition; load {res['HD']['load']:.1f} / "
+          f"{res['HS']['load']:.1f})", flush=True)
+    if args.driven:
+        return
     print("\n| case (N = 1e5, free cooling, alpha = 0.9) | accepted collisions per wall s, "
           "median (min-max) | per CPU s | per-pair loop (wall) | engine / loop, wall (CPU) | "
           "kernel / loop (CPU) | acceptance | violations | load |")
