@@ -123,7 +123,7 @@ def test_langevin_linear_drag_steady_state(tmp_path):
     raw = _scene(alpha=alpha, beta=-1.0,
                  driving={"type": "langevin", "xi0": xi0, "gamma": 0.0, "T_b": 1.0},
                  initial={"type": "maxwellian", "T": 0.5}, run={"time": 25},
-                 record=("T", "a2"), every_t=0.5, steady_from_t=8, N=10000, prob=0.005)
+                 record=("T", "a2"), every_t=0.5, steady_from_t=8, N=10000)
     summ, _ = _run(tmp_path, "lg", raw)
     m20 = 1 - alpha ** 2
     m40 = (d + 1.5 + alpha ** 2) * m20
