@@ -153,3 +153,20 @@ def test_histograms_have_replica_sem(tmp_path):
     sem = bulk["pdf_final_sem"]
     assert sem.notna().all() and (sem >= 0).all() and sem.mean() > 0
     assert (sem < bulk["pdf_final"]).all()
+
+
+def test_progress_goes_through_tqdm_and_quiet_silences_it(tmp_path):
+    """`kinetics-sym dsmc` reports progress on stderr (plain tqdm lines when piped) and
+    nothing with --quiet."""
+    raw = _small("splitting.toml", N=500, time=2, replicas=1)
+    raw["observables"]["every_t"] = 0.5
+    scene = tmp_path / "scene.toml"
+    _write_toml(scene, raw)
+    cmd = [sys.executable, "-m", "kinetics_sym.cli.main", "dsmc", str(scene), "--out"]
+    env = {k: v for k, v in os.environ.items() if k != "KINETICS_SYM_QUIET"}
+    loud = subprocess.run(cmd + [str(tmp_path / "a")], capture_output=True, text=True, env=env)
+    quiet = subprocess.run(cmd + [str(tmp_path / "b"), "--quiet"], capture_output=True,
+                           text=True, env=env)
+    assert loud.returncode == quiet.returncode == 0, (loud.stderr, quiet.stderr)
+    assert "dsmc" in loud.stderr and "5/5" in loud.stderr and "\r" not in loud.stderr
+    assert quiet.stderr == ""
