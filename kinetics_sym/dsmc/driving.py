@@ -40,8 +40,8 @@ import numpy as np
 
 from kinetics_sym.dsmc.scene import Driving
 
-__all__ = ["apply_driving", "default_dt_drive", "driving_in_sim_units", "quadratic_drag_step", "drive_rate",
-           "quadratic_substeps"]
+__all__ = ["apply_driving", "default_dt_drive", "drive_rate", "driving_in_sim_units",
+           "quadratic_drag_step", "quadratic_substeps"]
 
 #: stationary bias of T per unit (gamma xi0 dt) of :func:`quadratic_drag_step` in the bath alone
 #: (measured, docs/dsmc.md), and the bias the sub-steps are chosen for

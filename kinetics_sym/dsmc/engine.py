@@ -360,8 +360,8 @@ class Branch:
         """Arrays and JSON meta describing this branch exactly (for bit-for-bit resume)."""
         meta = {k: getattr(self, k) for k in (
             "n_acc", "n_acc_total", "n_cand", "violations", "t", "log_scale", "s_rescaled",
-            "acc_ratio", "t_drive", "s_rate", "phase", "n_records", "records", "rescalings", "wall", "finished",
-            "quench_state", "label")}
+            "acc_ratio", "t_drive", "s_rate", "phase", "n_records", "records", "rescalings",
+            "wall", "finished", "quench_state", "label")}
         meta["v_max"] = self.state.v_max
         meta["extra_trials"] = self.state.extra_trials
         meta["rng"] = self.rng.bit_generator.state
