@@ -11,6 +11,11 @@ Time bookkeeping (thesis Sec. DSMC and Eq. ``s_variable``):
   (beta_1 = int_{sigma.g>0} sigma.g_hat d sigma, :data:`collisions.SIGMA_NORM`; sigma is sampled
   from its exact law, so only |g| <= B is thinned).
 
+In driven phases the driving runs on its own clock ``run.dt_drive`` and is composed with the
+collision batches by a Strang splitting (:meth:`Branch._driven_stage`; ``docs/dsmc.md``,
+"Driving"); ``t_drive`` is the time up to which it has been applied, equal to ``t`` at every
+record, checkpoint and phase end.
+
 In undriven phases velocities are rescaled to T = 1 every 0.5 in s (and at every record); the
 accumulated factor ``log_scale`` (sim velocity = e^log_scale x true velocity) is recorded, so
 T(s) and T(t) are exact.
