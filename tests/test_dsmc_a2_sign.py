@@ -59,16 +59,16 @@ def _steady_a2(kind, tmp_path_factory):
     """4 replicas of smooth disks; alpha = 0.3 (stochastic) or 0.4 (Langevin, xi0 = 0.89)."""
     if kind not in _RUNS:
         if kind == "stochastic":
-            alpha, drv, T0, prob, t_end = 0.3, {"type": "splitting", "T_wn": 1.0, "eps": 0.0}, \
-                1.0, 0.05, 20.0
+            alpha, drv, T0, t_end = 0.3, {"type": "splitting", "T_wn": 1.0, "eps": 0.0}, \
+                1.0, 20.0
         else:
-            alpha, drv, T0, prob, t_end = 0.4, {"type": "langevin", "xi0": 0.89, "gamma": 0.0,
-                                                "T_b": 1.0}, 0.8, 0.02, 12.0
+            alpha, drv, T0, t_end = 0.4, {"type": "langevin", "xi0": 0.89, "gamma": 0.0,
+                                          "T_b": 1.0}, 0.8, 12.0
         raw = {"particles": {"dims": "HD", "kappa": 0.5},
                "collisions": {"alpha": alpha, "beta": -1.0}, "driving": drv,
                "initial": {"type": "maxwellian", "T": T0},
                "run": {"N": 1000 if kind == "stochastic" else 2000, "seed": 2, "replicas": 4,
-                       "collision_prob": prob, "time": t_end},
+                       "time": t_end},
                "observables": {"record": ["T", "a2"], "every_t": 0.25, "steady_from_t": 3.0}}
         summ = run_scene(parse_scene(raw), tmp_path_factory.mktemp(kind), progress=False)
         _RUNS[kind] = (alpha, summ["steady"]["a2"])
