@@ -44,3 +44,13 @@ a02 = sp.Symbol("a02", real=True)
 a11 = sp.Symbol("a11", real=True)
 a00_1 = sp.Symbol("a00_1", real=True)
 __all__ += ["a2", "a3", "a20", "a02", "a11", "a00_1"]
+
+#: Chapman-Enskog bookkeeping (kinetics_sym.derive.chapman_enskog): number density, mean
+#: temperature T = (d_t T_t + d_r T_r)/(d_t + d_r), V^2 and omega^2 at fixed velocity (m = 1,
+#: I = kappa/4), and the cooling-rate transport coefficient xi of zeta^(1) = -xi div u.
+n_dens = sp.Symbol("n", positive=True)
+T_mean = sp.Symbol("T", positive=True)
+V_sq = sp.Symbol("V_sq", nonnegative=True)
+omega_sq = sp.Symbol("omega_sq", nonnegative=True)
+xi_ce = sp.Symbol("xi", real=True)
+__all__ += ["n_dens", "T_mean", "V_sq", "omega_sq", "xi_ce"]

@@ -21,10 +21,17 @@ DT = {"HD": (2, 1), "HS": (3, 3)}
 
 
 @pytest.mark.parametrize("dims", ["HD", "HS"])
-def test_general_route_equals_explicit_coordinates(dims):
+def test_general_route_equals_explicit_coordinates_shear(dims):
     """Symbolic (d_t, d_r) transverse decomposition vs explicit Cartesian cross products."""
     assert_sym_equal(shear_rate("general").subs(MANIFOLD[dims]), shear_rate(f"{dims}-explicit"),
                      points=2)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("dims", ["HD", "HS"])
+def test_general_route_equals_explicit_coordinates_heat(dims):
+    """Heat-flux matrix, both routes (~25 s cold; the default suite checks these entries
+    against Monte Carlo quadrature, the smooth limit and Chapman & Cowling's Pidduck gas)."""
     general = heat_flux_matrix("general")
     explicit = heat_flux_matrix(f"{dims}-explicit")
     for key in ("tt", "tr", "rt", "rr"):
