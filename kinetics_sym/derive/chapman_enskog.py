@@ -238,5 +238,12 @@ def transport_ma(dims: str = "general") -> dict:
     out["lambda"] = out["lambda_t"] + out["lambda_r"]
     out["mu"] = out["mu_t"] + out["mu_r"]
     # structured forms (rates and zeta* stay sub-expressions); fully cancelled they run to
-    # thousands of operations
-    return {k: out[k] for k in TRANSPORT_NAMES}
+    # thousands of operations. The reduced coefficients cannot depend on n and T: checked
+    # exactly at one rational point, then n = T = 1.
+    probe = {alpha: sp.Rational(3, 7), beta: sp.Rational(-2, 9), kappa: sp.Rational(5, 11),
+             theta: sp.Rational(13, 17)}
+    for k, v in out.items():
+        v0 = v.subs(probe)
+        if sp.nsimplify(v0.subs({n_dens: 2, T_mean: 3}) - v0.subs({n_dens: 1, T_mean: 1})) != 0:
+            raise RuntimeError(f"reduced {k} depends on n or T")
+    return {k: out[k].subs({n_dens: 1, T_mean: 1}) for k in TRANSPORT_NAMES}

@@ -1,0 +1,109 @@
+"""NSF transport coefficients (Chapman-Enskog, MA f^(0), first Sonine) and flux-moment rates.
+
+Thin wrappers over ``kinetics_sym/generated/transport_ma.py`` (derived in
+:mod:`kinetics_sym.derive.chapman_enskog`, see docs/transport.md), evaluated at the HCS
+temperature ratio theta_HCS of :func:`kinetics_sym.numeric.ma.theta_hcs`:
+
+* ``eta``, ``eta_b``, ``lambda``, ``lambda_t``, ``lambda_r``, ``mu``, ``mu_t``, ``mu_r``, ``xi``
+  (approx ``"ma"``): eta* = eta/eta_0(T_t), lambda* = lambda/lambda_0(T_t),
+  mu* = n mu/(T_t lambda_0(T_t)), with eta_0, lambda_0 the elastic smooth first-Sonine values at
+  the translational temperature; xi of zeta^(1) = -xi div u;
+* ``nu_eta``, ``nu_tt``, ``nu_tr``, ``nu_rt``, ``nu_rr``: collisional relaxation rates of the
+  traceless pressure tensor and of the heat fluxes, (dq_a/dt)_coll = -nu sum_b nu_ab* q_b, in
+  units of nu = K_{d_t} n sigma^{d_t-1} (2 T_t/m)^(1/2); ``theta`` defaults to theta_HCS and may
+  be given (relaxation of a perturbed non-HCS state, for DSMC).
+
+Points without an HCS: at beta = -1 (smooth, alpha < 1) theta_HCS is infinite; the coefficients
+are NaN there with one :class:`NoHCSWarning` counting the points (the quasi-smooth limit
+beta -> -1 is finite for eta*, eta_b*; evaluate at beta > -1). alpha = 1, beta = -1 raises the
+ValueError of :func:`~kinetics_sym.numeric.ma.theta_hcs`.
+
+>>> round(eta("HS", alpha=1.0, beta=1.0, kappa=0.4), 12)   # Pidduck: 6 (1+K)^2/(6+13K)
+1.05
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from kinetics_sym.model import check_param, get_dims
+from kinetics_sym.numeric.ma import theta_hcs
+from kinetics_sym.numeric.registry import finish, generated, register_quantity
+
+__all__ = ["NoHCSWarning", "COEFFICIENTS", "RATES", "transport_coefficient", "eta", "eta_b",
+           "lambda_", "lambda_t", "lambda_r", "mu", "mu_t", "mu_r", "xi", "nu_eta", "nu_tt",
+           "nu_tr", "nu_rt", "nu_rr"]
+
+COEFFICIENTS = ("eta", "eta_b", "lambda", "lambda_t", "lambda_r", "mu", "mu_t", "mu_r", "xi")
+RATES = ("nu_eta", "nu_tt", "nu_tr", "nu_rt", "nu_rr")
+
+
+class NoHCSWarning(RuntimeWarning):
+    """Some points have no HCS (beta = -1, alpha < 1): NaN was returned there."""
+
+
+def transport_coefficient(name: str, dims: str, *, alpha, beta, kappa, theta=None):
+    """Evaluate ``name`` (one of :data:`COEFFICIENTS` or :data:`RATES`) at theta_HCS.
+
+    ``theta`` (rates only in the registry) overrides theta_HCS. Broadcasts over arrays.
+    """
+    if name not in COEFFICIENTS + RATES:
+        raise ValueError(f"name={name!r} is not allowed; allowed values: "
+                         f"{', '.join(COEFFICIENTS + RATES)}")
+    d = get_dims(dims)
+    a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta),
+                                              ("kappa", kappa)))
+    if theta is None:
+        th = np.asarray(theta_hcs(dims, alpha=a, beta=b, kappa=k), dtype=float)
+    else:
+        th = np.asarray(check_param("theta", theta), dtype=float)
+    a, b, k, th = np.broadcast_arrays(a, b, k, th)
+    bad = ~np.isfinite(th)
+    func = getattr(generated("transport_ma"), f"{name}_{d.name}")
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        value = np.where(bad, np.nan, func(alpha=a, beta=b, kappa=k,
+                                            theta=np.where(bad, 1.0, th)))
+    if np.any(bad):
+        warnings.warn(f"{name} ({dims}): {int(np.sum(bad))} point(s) with beta=-1 and alpha<1 "
+                      "have no HCS (theta_HCS = inf): NaN returned there; allowed: beta > -1",
+                      NoHCSWarning, stacklevel=3)
+    return finish(value)
+
+
+def _coefficient(name: str, summary: str):
+    @register_quantity(name, params=("alpha", "beta", "kappa"), summary=summary)
+    def func(dims: str, *, alpha, beta, kappa):
+        return transport_coefficient(name, dims, alpha=alpha, beta=beta, kappa=kappa)
+
+    func.__name__ = func.__qualname__ = name if name != "lambda" else "lambda_"
+    func.__doc__ = f"{summary} (Chapman-Enskog, MA, first Sonine; docs/transport.md)."
+    return func
+
+
+def _rate(name: str, summary: str):
+    @register_quantity(name, params=("alpha", "beta", "kappa"), optional=("theta",),
+                       summary=summary)
+    def func(dims: str, *, alpha, beta, kappa, theta=None):
+        return transport_coefficient(name, dims, alpha=alpha, beta=beta, kappa=kappa,
+                                     theta=theta)
+
+    func.__name__ = func.__qualname__ = name
+    func.__doc__ = f"{summary}; theta defaults to theta_HCS (MA)."
+    return func
+
+
+eta = _coefficient("eta", "Shear viscosity eta* = eta/eta_0(T_t)")
+eta_b = _coefficient("eta_b", "Bulk viscosity eta_b* = eta_b/eta_0(T_t)")
+lambda_ = _coefficient("lambda", "Thermal conductivity lambda* = lambda/lambda_0(T_t)")
+lambda_t = _coefficient("lambda_t", "Translational part of lambda*")
+lambda_r = _coefficient("lambda_r", "Rotational part of lambda*")
+mu = _coefficient("mu", "Dufour-like coefficient mu* = n mu/(T_t lambda_0(T_t))")
+mu_t = _coefficient("mu_t", "Translational part of mu*")
+mu_r = _coefficient("mu_r", "Rotational part of mu*")
+xi = _coefficient("xi", "Cooling-rate transport coefficient xi, zeta^(1) = -xi div u")
+nu_eta = _rate("nu_eta", "Shear-stress relaxation rate nu_eta* (units of nu)")
+nu_tt = _rate("nu_tt", "Heat-flux rate nu_tt* (q_t on q_t, units of nu)")
+nu_tr = _rate("nu_tr", "Heat-flux rate nu_tr* (q_r on q_t, units of nu)")
+nu_rt = _rate("nu_rt", "Heat-flux rate nu_rt* (q_t on q_r, units of nu)")
+nu_rr = _rate("nu_rr", "Heat-flux rate nu_rr* (q_r on q_r, units of nu)")
