@@ -54,3 +54,8 @@ V_sq = sp.Symbol("V_sq", nonnegative=True)
 omega_sq = sp.Symbol("omega_sq", nonnegative=True)
 xi_ce = sp.Symbol("xi", real=True)
 __all__ += ["n_dens", "T_mean", "V_sq", "omega_sq", "xi_ce"]
+#: Reduced wave number k* = k ell of the linear stability analysis (ell the mean free path,
+#: thesis Eq. mean_free_path) and the growth rate (eigenvalue) in units of nu.
+k_wave = sp.Symbol("k", positive=True)
+growth = sp.Symbol("lam")
+__all__ += ["k_wave", "growth"]

@@ -13,6 +13,13 @@ temperature ratio theta_HCS of :func:`kinetics_sym.numeric.ma.theta_hcs`:
   units of nu = K_{d_t} n sigma^{d_t-1} (2 T_t/m)^(1/2); ``theta`` defaults to theta_HCS and may
   be given (relaxation of a perturbed non-HCS state, for DSMC).
 
+* ``k_perp``, ``k_par``, ``L_c``: critical wave numbers of the shear and longitudinal modes of
+  the linearised NSF equations about the HCS (:mod:`kinetics_sym.derive.stability`), in units
+  of the inverse mean free path 1/ell, ell = 1/(K_{d_t} n sigma^{d_t-1}), and the critical
+  length L_c = 2 pi / max(k_perp, k_par) in units of ell (the HCS is unstable in a system
+  larger than L_c). In the highly unstable region (lambda* < tau_t mu*, k_par^2 < 0 in the
+  derivation) no longitudinal mode ever restabilises: k_par = inf and L_c = 0 there.
+
 Points without an HCS: at beta = -1 (smooth, alpha < 1) theta_HCS is infinite; the coefficients
 are NaN there with one :class:`NoHCSWarning` counting the points (the quasi-smooth limit
 beta -> -1 is finite for eta*, eta_b*; evaluate at beta > -1). alpha = 1, beta = -1 raises the
@@ -33,10 +40,12 @@ from kinetics_sym.numeric.registry import finish, generated, register_quantity
 
 __all__ = ["NoHCSWarning", "COEFFICIENTS", "RATES", "transport_coefficient", "eta", "eta_b",
            "lambda_", "lambda_t", "lambda_r", "mu", "mu_t", "mu_r", "xi", "nu_eta", "nu_tt",
-           "nu_tr", "nu_rt", "nu_rr"]
+           "nu_tr", "nu_rt", "nu_rr", "k_perp", "k_par", "L_c"]
 
 COEFFICIENTS = ("eta", "eta_b", "lambda", "lambda_t", "lambda_r", "mu", "mu_t", "mu_r", "xi")
 RATES = ("nu_eta", "nu_tt", "nu_tr", "nu_rt", "nu_rr")
+_SQUARES = ("k_perp2", "k_par2")
+_K2_ZERO = 1e-13
 
 
 class NoHCSWarning(RuntimeWarning):
@@ -48,7 +57,7 @@ def transport_coefficient(name: str, dims: str, *, alpha, beta, kappa, theta=Non
 
     ``theta`` (rates only in the registry) overrides theta_HCS. Broadcasts over arrays.
     """
-    if name not in COEFFICIENTS + RATES:
+    if name not in COEFFICIENTS + RATES + _SQUARES:
         raise ValueError(f"name={name!r} is not allowed; allowed values: "
                          f"{', '.join(COEFFICIENTS + RATES)}")
     d = get_dims(dims)
@@ -107,3 +116,37 @@ nu_tt = _rate("nu_tt", "Heat-flux rate nu_tt* (q_t on q_t, units of nu)")
 nu_tr = _rate("nu_tr", "Heat-flux rate nu_tr* (q_r on q_t, units of nu)")
 nu_rt = _rate("nu_rt", "Heat-flux rate nu_rt* (q_t on q_r, units of nu)")
 nu_rr = _rate("nu_rr", "Heat-flux rate nu_rr* (q_r on q_r, units of nu)")
+
+
+def _wave_numbers(dims, alpha, beta, kappa):
+    kp2 = np.asarray(transport_coefficient("k_perp2", dims, alpha=alpha, beta=beta,
+                                           kappa=kappa))
+    kl2 = np.asarray(transport_coefficient("k_par2", dims, alpha=alpha, beta=beta, kappa=kappa))
+    # k^2 ~ zeta* vanishes exactly without cooling (Pidduck); |k^2| < 1e-13 is rounding of 0
+    kp2 = np.where(np.abs(kp2) < _K2_ZERO, 0.0, kp2)
+    kl2 = np.where(np.abs(kl2) < _K2_ZERO, 0.0, kl2)
+    with np.errstate(invalid="ignore"):
+        kp = np.sqrt(kp2)
+        kl = np.where(kl2 < 0, np.inf, np.sqrt(np.abs(kl2)))
+    return kp, np.where(np.isnan(kl2), np.nan, kl)
+
+
+@register_quantity("k_perp", params=("alpha", "beta", "kappa"))
+def k_perp(dims: str, *, alpha, beta, kappa):
+    """Critical wave number k_perp ell of the shear (vortex) mode; 0 at Pidduck (no cooling)."""
+    return finish(_wave_numbers(dims, alpha, beta, kappa)[0])
+
+
+@register_quantity("k_par", params=("alpha", "beta", "kappa"))
+def k_par(dims: str, *, alpha, beta, kappa):
+    """Critical wave number k_par ell of the longitudinal (cluster) modes; inf in the highly
+    unstable region (lambda* < tau_t mu*)."""
+    return finish(_wave_numbers(dims, alpha, beta, kappa)[1])
+
+
+@register_quantity("L_c", params=("alpha", "beta", "kappa"))
+def L_c(dims: str, *, alpha, beta, kappa):
+    """Critical length 2 pi / max(k_perp, k_par) in units of the mean free path ell."""
+    kp, kl = _wave_numbers(dims, alpha, beta, kappa)
+    with np.errstate(divide="ignore"):
+        return finish(2 * np.pi / np.fmax(kp, kl))

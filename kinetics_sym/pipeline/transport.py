@@ -1,7 +1,8 @@
 """Topic ``transport``: NSF transport coefficients (Chapman-Enskog, MA f^(0), first Sonine).
 
 Generated module ``transport_ma.py``: for HD and HS, ``<name>_<dims>(alpha, beta, kappa,
-theta)`` for every name of :data:`kinetics_sym.derive.chapman_enskog.TRANSPORT_NAMES` (the
+theta)`` for every name of :data:`kinetics_sym.derive.chapman_enskog.TRANSPORT_NAMES`, and the
+squared critical wave numbers ``k_perp2``, ``k_par2`` of :mod:`kinetics_sym.derive.stability` (the
 flux-moment rates nu_eta, nu_tt, nu_tr, nu_rt, nu_rr and zeta* in units of nu; eta*, eta_b*,
 lambda*, lambda_t*, lambda_r*, mu*, mu_t*, mu_r*, xi reduced at T_t; see docs/transport.md),
 from :func:`kinetics_sym.derive.chapman_enskog.transport_ma`. The numeric layer evaluates them at
@@ -19,6 +20,7 @@ import numpy as np
 
 from kinetics_sym.codegen import generate_module
 from kinetics_sym.derive import chapman_enskog as ce
+from kinetics_sym.derive import stability
 from kinetics_sym.pipeline.registry import Stages, Topic, register_topic
 from kinetics_sym.symbols import alpha, beta, kappa, theta
 
@@ -41,13 +43,16 @@ _DOCS = {
     "mu": "Dufour-like coefficient mu* = mu_t* + mu_r*",
     "eta_b": "bulk viscosity eta_b* = eta_b/eta_0(T_t)",
     "xi": "cooling-rate transport coefficient xi, zeta^(1) = -xi div u",
+    "k_perp2": "squared critical wave number of the shear mode, (k_perp ell)^2",
+    "k_par2": "squared critical wave number of the longitudinal modes, (k_par ell)^2 "
+              "(negative in the highly unstable region)",
 }
 
 #: (dims, kappa, label) of the tables: uniform and surface-mass particles
 TABLE_KAPPAS = (("HD", 0.5, "uniform"), ("HD", 1.0, "surface"), ("HS", 0.4, "uniform"),
                 ("HS", 2.0 / 3.0, "surface"))
 TABLE_NAMES = ("theta_hcs", "eta", "eta_b", "lambda", "lambda_t", "lambda_r", "mu", "mu_t",
-               "mu_r", "xi")
+               "mu_r", "xi", "k_perp", "k_par", "L_c")
 _ALPHAS = (0.9, 0.7, 0.5, 0.3)
 _BETAS = (-0.75, -0.5, 0.0, 0.5, 1.0)
 
@@ -61,6 +66,11 @@ def build_generated(stages: Stages) -> dict[str, str]:
             exprs[f"{name}_{dims}"] = coeffs[name]
             docs[f"{name}_{dims}"] = (f"{_DOCS[name]}, {dims}, at temperature ratio theta "
                                       "(Chapman-Enskog, MA f^(0), first Sonine).")
+        crit = stability.stability_ma(dims)
+        for name in ("k_perp2", "k_par2"):
+            exprs[f"{name}_{dims}"] = crit[name]
+            docs[f"{name}_{dims}"] = (f"{_DOCS[name]}, {dims}, at temperature ratio theta "
+                                      "(linearised NSF about the HCS).")
     text = stages.run("codegen.generate_module[transport_ma]", generate_module, exprs,
                       (alpha, beta, kappa, theta),
                       title="NSF transport coefficients, Chapman-Enskog (MA, first Sonine).",
