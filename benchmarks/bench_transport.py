@@ -50,7 +50,8 @@ def main(argv=None) -> None:
         rows.append((name, lambda d, n=name: numeric.evaluate(n, d, alpha=a, beta=b,
                                                               kappa=KAPPA[d])))
     for label, call in rows:
-        cells = [f"{1e3 * _median(lambda: call(d), args.repeats):.1f}" for d in ("HD", "HS")]
+        cells = [f"{1e3 * _median(lambda c=call, d=d: c(d), args.repeats):.1f}"
+                 for d in ("HD", "HS")]
         print(f"| {label} | {' | '.join(cells)} |")
 
 

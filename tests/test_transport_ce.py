@@ -4,7 +4,7 @@ import mpmath
 import pytest
 import sympy as sp
 
-from kinetics_sym.derive.chapman_enskog import (ce_sources, ce_structure, source_moments,
+from kinetics_sym.derive.chapman_enskog import (ce_sources, ce_structure,
                                                 temperature_fractions, transport_ma)
 from kinetics_sym.derive.production import theta_hcs_ma
 from kinetics_sym.derive.sonine import maxwell_average

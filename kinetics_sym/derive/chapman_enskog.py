@@ -158,7 +158,7 @@ def source_moments(dims: str = "general") -> dict:
     ``A``, ``B``: (q_t, q_r) moments, phi_t = V V^2/2 and phi_r = V I omega^2/2 per component;
     ``C``: V_x V_y moment (traceless part); ``E``: the T_t moment V^2/d_t (linear in xi).
     """
-    dt, dr = dims_dt_dr(dims)
+    dt, _ = dims_dt_dr(dims)
     tau_t, tau_r = temperature_fractions(dims)
     src = ce_sources(dims)
     v2 = 2 * tau_t * T_mean * c_sq            # V^2

@@ -116,9 +116,9 @@ def _tex(dims, k, label, vals) -> str:
     head = {"eta": r"$\eta^*$", "lambda": r"$\lambda^*$", "mu": r"$\mu^*$",
             "eta_b": r"$\eta_b^*$"}
     lines = [r"\begin{table}", r"\centering",
-             rf"\caption{{NSF transport coefficients (Chapman--Enskog, MA, first Sonine) of "
-             rf"{label} {'disks' if dims == 'HD' else 'spheres'}, $\kappa={k:.4g}$, reduced "
-             r"at $T_t$.}",
+             (rf"\caption{{NSF transport coefficients (Chapman--Enskog, MA, first Sonine) of "
+              rf"{label} {'disks' if dims == 'HD' else 'spheres'}, $\kappa={k:.4g}$, reduced "
+              r"at $T_t$.}"),
              rf"\label{{tab:transport_ma_{dims}_{label}}}",
              r"\begin{tabular}{rr" + "r" * len(cols) + "}", r"\hline",
              r"$\alpha$ & $\beta$ & " + " & ".join(head[c] for c in cols) + r" \\", r"\hline"]
