@@ -56,10 +56,11 @@ def test_smooth_limit_is_the_inelastic_smooth_first_sonine_result(dims):
     zeta = sp.Rational(d + 2, 4 * d) * (1 - alpha**2)
     kappa_ihs = sp.Rational(d - 1, d) / (nu_kappa - 2 * zeta)
     tau_t = temperature_fractions(dims)[0].subs(theta, 0)
-    assert_sym_equal(tr["zeta"].subs(smooth) * sp.Rational(d + 2, 4), zeta)
-    assert_sym_equal(tr["eta"].subs(smooth), 1 / (nu_eta - zeta / 2))
-    assert_sym_equal(tr["lambda_t"].subs(smooth), tau_t * kappa_ihs)
-    assert_sym_equal(tr["mu_t"].subs(smooth), zeta * kappa_ihs / (nu_kappa - 3 * zeta / 2))
+    assert_sym_equal(tr["zeta"].subs(smooth) * sp.Rational(d + 2, 4), zeta, points=2)
+    assert_sym_equal(tr["eta"].subs(smooth), 1 / (nu_eta - zeta / 2), points=2)
+    assert_sym_equal(tr["lambda_t"].subs(smooth), tau_t * kappa_ihs, points=2)
+    assert_sym_equal(tr["mu_t"].subs(smooth), zeta * kappa_ihs / (nu_kappa - 3 * zeta / 2),
+                     points=2)
     for key in ("lambda_r", "mu_r", "eta_b", "xi"):
         assert sp.cancel(tr[key].subs(smooth)) == 0, key
     # elastic smooth (alpha -> 1): eta* = 1, lambda_t* = tau_t (kappa* = 1), mu* = 0
@@ -105,20 +106,21 @@ def test_pidduck_disks_conserve_energy(dims):
 @pytest.mark.parametrize("dims", ["HD", "HS"])
 def test_quasi_smooth_limit_keeps_eta_b_finite(dims):
     """beta -> -1 at theta_HCS ~ (1+beta)^-2: eta*, eta_b* tend to finite non-zero values
-    (mpmath, 50 digits, at 1 + beta = 1e-20 and 1e-30), while xi -> 0; the limit differs
+    (mpmath, 150 digits, at 1 + beta = 1e-20 and 1e-30), while xi -> 0; the limit differs
     from the smooth value eta_b* = 0 (a singular limit)."""
     tr = transport_ma(dims)
-    th = theta_hcs_ma(dims)
-    point = {alpha: sp.Rational(4, 5), kappa: sp.Rational(2, 5)}
+    args = (alpha, beta, kappa, theta)
+    th = sp.lambdify(args, theta_hcs_ma(dims), "mpmath")
+    funcs = {k: sp.lambdify(args, tr[k], "mpmath") for k in ("eta", "eta_b", "xi")}
 
     def at(eps):
-        pt = {**point, beta: -1 + sp.Integer(10) ** -eps}
-        t = th.subs(pt)
-        return {k: sp.N(tr[k].subs(pt).subs(theta, t), 50) for k in ("eta", "eta_b", "xi")}
+        a, k, b = mpmath.mpf(4) / 5, mpmath.mpf(2) / 5, -1 + mpmath.mpf(10) ** -eps
+        t = th(a, b, k, 1)
+        return {key: f(a, b, k, t) for key, f in funcs.items()}
 
-    with mpmath.workdps(50):
+    with mpmath.workdps(150):   # theta ~ 1e60 at 1e-30: terms of that size cancel in zeta*
         a, b = at(20), at(30)
-    for key in ("eta", "eta_b"):
-        assert a[key] > sp.Rational(1, 10)
-        assert abs(a[key] - b[key]) < sp.Float("1e-15") * a[key]
-    assert abs(b["xi"]) < sp.Float("1e-25")
+        for key in ("eta", "eta_b"):
+            assert a[key] > 0.1
+            assert abs(a[key] - b[key]) < 1e-15 * a[key]
+        assert abs(b["xi"]) < 1e-25
