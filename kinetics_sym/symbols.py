@@ -44,3 +44,14 @@ a02 = sp.Symbol("a02", real=True)
 a11 = sp.Symbol("a11", real=True)
 a00_1 = sp.Symbol("a00_1", real=True)
 __all__ += ["a2", "a3", "a20", "a02", "a11", "a00_1"]
+
+#: Driven states (thermostats of thesis Sec. therm_models_KTGG): splitting-thermostat
+#: rotational-to-total noise ratio eps (Eq. total_and_varepsilon_ST), drag xi(v) = xi0 (1 +
+#: gamma m v^2/T_b) (Eq. xi_QR_gamma) with xi0 reduced by nu_b, bath temperature T_b, and the
+#: reduced temperature tau = T/T_ref (T_ref = T_wn or T_b).
+eps = sp.Symbol("eps", nonnegative=True)
+gamma_drag = sp.Symbol("gamma", nonnegative=True)
+xi0 = sp.Symbol("xi0", positive=True)
+T_b = sp.Symbol("T_b", positive=True)
+tau = sp.Symbol("tau", positive=True)
+__all__ += ["eps", "gamma_drag", "xi0", "T_b", "tau"]
