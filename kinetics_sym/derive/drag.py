@@ -42,7 +42,8 @@ from kinetics_sym.derive.sonine import smooth_moment_from_cumulants
 from kinetics_sym.symbols import K_dt, T_b, a2, a3, d_t, gamma_drag, tau, xi0
 
 __all__ = ["SCHEMES", "x_sqrt", "drag_bath_rates", "drag_evolution", "drag_ma_quartic",
-           "drag_steady_cumulants", "drag_steady_residual", "drag_a2_source"]
+           "drag_cumulant_system", "drag_steady_cumulants", "drag_steady_residual", "drag_a2_source",
+           "drag_gamma_critical"]
 
 SCHEMES = ("ma", "sonine", "sonine_a3")
 #: x = (T/T_ref)^(1/2): the steady-state unknown (polynomial equations in x).
@@ -151,28 +152,53 @@ def drag_ma_quartic(dims: str = "general") -> tuple:
 
 
 @disk_cached
+def drag_cumulant_system(dims: str = "general", scheme: str = "sonine") -> dict:
+    """Affine coefficients, at fixed x = (T/T_b)^(1/2) and T_b = 1, of the linearised equations.
+
+    Keys ``"<f>_0"`` and ``"<f>_<c>"`` for f in tau, a2 (a3) and c a cumulant: d f/dt* =
+    <f>_0 + sum_c <f>_<c> c. The steady cumulants solve the small linear system of the
+    cumulant rows (the evaluators do this numerically per point; :func:`drag_steady_cumulants`
+    gives the closed form); then the tau row at those cumulants fixes x.
+    """
+    _check_scheme(scheme)
+    rhs = drag_evolution(dims, scheme)
+    cums = _cumulants(scheme)
+    out = {}
+    for f, expr in rhs.items():
+        e = _at_x(expr.subs(T_b, 1))
+        zero = {c: 0 for c in cums}
+        out[f"{f}_0"] = sp.expand(e.subs(zero))
+        for c in cums:
+            out[f"{f}_{c}"] = sp.expand(sp.diff(e, c).subs(zero))
+    return out
+
+
+@disk_cached
 def drag_steady_cumulants(dims: str = "general", scheme: str = "sonine") -> dict:
     """Steady cumulants as functions of x = (T/T_b)^(1/2): {"a2": ...[, "a3": ...]} (T_b = 1).
 
-    The cumulant equations are affine in the cumulants at fixed x: solved by
-    ``linear_eq_to_matrix`` + LU.
+    Cramer's rule on :func:`drag_cumulant_system` (the system is affine in the cumulants at
+    fixed x). Only the one-cumulant scheme is put in canonical (factored) form; the (a2, a3)
+    one is left as a ratio of polynomials, since factoring it costs minutes.
     """
     if scheme == "ma":
         return {}
-    rhs = drag_evolution(dims, scheme)
-    cums = _cumulants(scheme)
-    eqs = [_at_x(rhs[str(c)].subs(T_b, 1)) for c in cums]
-    A, b = sp.linear_eq_to_matrix(eqs, cums)
-    sol = A.LUsolve(b)
-    return {str(c): _tidy(v) for c, v in zip(cums, sol)}
+    sysc = drag_cumulant_system(dims, scheme)
+    if scheme == "sonine":
+        return {"a2": _tidy(-sysc["a2_0"] / sysc["a2_a2"])}
+    a11, a12, a21, a22 = (sysc["a2_a2"], sysc["a2_a3"], sysc["a3_a2"], sysc["a3_a3"])
+    b1, b2 = -sysc["a2_0"], -sysc["a3_0"]
+    det = a11 * a22 - a12 * a21
+    return {"a2": sp.together((b1 * a22 - b2 * a12) / det),
+            "a3": sp.together((a11 * b2 - a21 * b1) / det)}
 
 
 @disk_cached
 def drag_steady_residual(dims: str = "general", scheme: str = "sonine") -> sp.Expr:
     """d tau/dt* at the steady cumulants, as a function of x (T_b = 1); T_st is its root."""
-    rhs = _at_x(drag_evolution(dims, scheme)["tau"].subs(T_b, 1))
+    sysc = drag_cumulant_system(dims, scheme)
     cums = drag_steady_cumulants(dims, scheme)
-    return sp.expand(rhs.subs({sp.Symbol(k, real=True): v for k, v in cums.items()}))
+    return sysc["tau_0"] + sp.Add(*[sysc[f"tau_{c}"] * v for c, v in cums.items()])
 
 
 @disk_cached
@@ -183,3 +209,24 @@ def drag_a2_source(dims: str = "general") -> sp.Expr:
     d a2/dt* is negative, the steady state being stable).
     """
     return _tidy(drag_evolution(dims, "sonine")["a2"].subs({a2: 0, T_b: 1}))
+
+
+@disk_cached
+def drag_gamma_critical(dims: str = "general") -> sp.Expr:
+    """gamma_c: for gamma > gamma_c, a2_st > 0 as alpha -> 1 (Article 4's critical gamma).
+
+    The Maxwellian's drift :func:`drag_a2_source` has a collisional part proportional to
+    (1 - alpha^2)(1 - 2 alpha^2) and a drag part 8 gamma xi0 (1 - tau). At the steady state
+    xi0 (1 - tau) = zeta*_M tau^(3/2) / (2 (1 + gamma (d+2) tau)) (the MA balance), so both
+    parts carry the factor (1 - alpha^2); the sign of the rest at alpha = 1 (where tau = 1)
+    changes at gamma_c, the root of a linear equation.
+    """
+    d = _dt(dims)
+    src = drag_a2_source(dims)
+    c = drag_ma_quartic(dims)          # c4 x^4 + c3 x^3 + c2 x^2 + c0, c3 = -zeta*_M
+    zeta_m = -c[1]
+    xi_st = zeta_m * tau ** sp.Rational(3, 2) / (2 * (1 - tau) * (1 + gamma_drag * (d + 2) * tau))
+    reduced = _tidy(src.subs(xi0, xi_st) / zeta_m)
+    at_elastic = _tidy(reduced.subs(tau, 1).subs(sp.Symbol("alpha", real=True), 1))
+    A, b = sp.linear_eq_to_matrix([sp.numer(sp.together(at_elastic))], [gamma_drag])
+    return _tidy(A.LUsolve(b)[0])
