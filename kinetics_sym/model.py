@@ -47,6 +47,8 @@ RANGES = {
     "eps": (0.0, 1.0, True, True, "[0, 1]"),
     "gamma": (0.0, math.inf, True, False, "[0, inf)"),
     "xi0": (0.0, math.inf, False, False, "(0, inf)"),
+    "T0": (0.0, math.inf, False, False, "(0, inf), T(0)/T_st"),
+    "theta0": (0.0, math.inf, False, False, "(0, inf)"),
     # DSMC scene parameters (kinetics_sym.dsmc.scene)
     "T_wn": (0.0, math.inf, False, False, "(0, inf)"),
     "T_b": (0.0, math.inf, False, False, "(0, inf)"),

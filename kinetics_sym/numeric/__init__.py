@@ -27,6 +27,7 @@ from kinetics_sym.numeric.ma import h_theta, theta_hcs, xi_r, xi_t, zeta, zeta_O
 from kinetics_sym.numeric.moments import MOMENT_ORDERS, collisional_moment
 from kinetics_sym.numeric import sonine  # noqa: F401  (registers the Sonine quantities)
 from kinetics_sym.numeric import tails  # noqa: F401  (gamma_c, gamma_w, gamma_cw; divergence hook)
+from kinetics_sym.numeric import driven  # noqa: F401  (T_st, theta_st, a2_st, eps_cr, ...)
 
 __all__ = [
     "Quantity", "QUANTITIES", "register_quantity", "register_hook", "list_quantities", "evaluate",

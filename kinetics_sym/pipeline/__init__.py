@@ -9,7 +9,8 @@ that topic's generated modules and tables and registers itself in
 * :mod:`~kinetics_sym.pipeline.production_rates` - MA production rates, theta_HCS;
 * :mod:`~kinetics_sym.pipeline.moments` - collisional moments mu_pq^(r);
 * :mod:`~kinetics_sym.pipeline.tails` - high-velocity tail exponents;
-* :mod:`~kinetics_sym.pipeline.sonine` - Sonine approximation.
+* :mod:`~kinetics_sym.pipeline.sonine` - Sonine approximation;
+* :mod:`~kinetics_sym.pipeline.driven` - thermostatted (driven) states.
 
 A new topic adds ``pipeline/<topic>.py`` and one import line below (the import order is the
 regeneration order). :func:`~kinetics_sym.pipeline.regenerate.regenerate` writes the files;
@@ -21,6 +22,7 @@ from kinetics_sym.pipeline import production_rates  # noqa: F401
 from kinetics_sym.pipeline import moments  # noqa: F401
 from kinetics_sym.pipeline import tails  # noqa: F401
 from kinetics_sym.pipeline import sonine  # noqa: F401
+from kinetics_sym.pipeline import driven  # noqa: F401
 from kinetics_sym.pipeline.regenerate import (
     GENERATED_DIR,
     REPO_TABLES_DIR,

@@ -1,0 +1,57 @@
+"""Splitting-thermostat steady state: DSMC (kinetics_sym.dsmc.run_scene) vs the MA theory.
+
+Rough disks alpha = 0.8, beta = 0, kappa = 1/2, eps = 1/2 (docs/scenes/splitting.toml), four
+replicas at small N. The window is 4 replica SEMs plus the Maxwellian approximation's own gap
+(the MA neglects the cumulants; reference run N = 1e4 x 4, docs/driven.md: theta 1.3% and T
+0.4% below the MA, plus up to ~1% of operator-splitting bias at collision_prob = 0.02). Negative
+controls: the same window must reject the competing values (the eps-independent eps = 0 state,
+the HCS theta, and the MA at eps = 0.45 and 0.55).
+"""
+import pytest
+
+from kinetics_sym.dsmc import parse_scene, run_scene
+from kinetics_sym.numeric import theta_hcs
+from kinetics_sym.numeric.driven import T_st, theta_st
+
+PARAMS = {"alpha": 0.8, "beta": 0.0, "kappa": 0.5}
+GAP = {"theta": 0.03, "T": 0.02}   # relative allowance for the MA's known gap (see docstring)
+
+
+@pytest.fixture(scope="module")
+def steady(tmp_path_factory):
+    raw = {"particles": {"dims": "HD", "kappa": PARAMS["kappa"]},
+           "collisions": {"alpha": PARAMS["alpha"], "beta": PARAMS["beta"]},
+           "driving": {"type": "splitting", "T_wn": 1.0, "eps": 0.5},
+           "initial": {"type": "maxwellian", "T": 1.0, "theta": 1.0},
+           "run": {"N": 2000, "seed": 11, "replicas": 4, "time": 25, "collision_prob": 0.02,
+                   "workers": 2},
+           "observables": {"record": ["T", "theta"], "every_t": 0.5, "steady_from_t": 8}}
+    summary = run_scene(parse_scene(raw), tmp_path_factory.mktemp("split"), progress=False)
+    return summary["steady"]
+
+
+def _window(stat, value, gap):
+    return 4.0 * stat["sem"] + gap * abs(value)
+
+
+def test_splitting_steady_theta_matches_ma_and_rejects_competitors(steady):
+    st = steady["theta"]
+    ma = theta_st("HD", eps=0.5, **PARAMS)
+    win = _window(st, ma, GAP["theta"])
+    assert abs(st["mean"] - ma) <= win, (st, ma)
+    competitors = {"eps=0": theta_st("HD", eps=0.0, **PARAMS),
+                   "HCS": theta_hcs("HD", **PARAMS),
+                   "eps=0.45": theta_st("HD", eps=0.45, **PARAMS),
+                   "eps=0.55": theta_st("HD", eps=0.55, **PARAMS)}
+    for name, value in competitors.items():
+        assert abs(st["mean"] - value) > win, (name, value, st)
+
+
+def test_splitting_steady_temperature_matches_ma_and_rejects_competitors(steady):
+    st = steady["T"]
+    ma = T_st("HD", driving="splitting", eps=0.5, **PARAMS)
+    win = _window(st, ma, GAP["T"])
+    assert abs(st["mean"] - ma) <= win, (st, ma)
+    for eps in (0.0, 1.0):
+        value = T_st("HD", driving="splitting", eps=eps, **PARAMS)
+        assert abs(st["mean"] - value) > win, (eps, value, st)

@@ -1,0 +1,153 @@
+"""Numeric driven states (generated evaluators): steady states, hard inputs, eps_cr, registry.
+
+Independent routes: the MA production-rate evaluators (generated/production_ma.py), direct ODE
+integration, numpy's quartic roots, and the appendix's linear-drag equations (oracles).
+"""
+import re
+import warnings
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy import optimize
+
+from kinetics_sym.derive.entropy import ratio, thermal_distance as td_sym
+from kinetics_sym.numeric import evaluate, xi_r, xi_t
+from kinetics_sym.numeric.driven import (
+    DrivenStateWarning,
+    T_st,
+    drag_state,
+    eps_cr,
+    splitting_evolve,
+    splitting_rhs,
+    theta_st,
+    thermal_distance,
+)
+from kinetics_sym.pipeline import GENERATED_DIR, build_generated
+
+RNG = np.random.default_rng(3)
+
+
+def test_driven_module_is_byte_reproducible():
+    committed = (GENERATED_DIR / "driven_ma.py").read_text()
+    match = re.search(r"^SymPy version: (\S+)$", committed, re.M)
+    if match and match.group(1) != sp.__version__:
+        pytest.skip(f"generated with SymPy {match.group(1)}, installed {sp.__version__}")
+    assert build_generated(["driven"])["driven_ma.py"] == committed
+
+
+@pytest.mark.parametrize("dims,d_t,d_r", [("HD", 2, 1), ("HS", 3, 3)])
+def test_splitting_steady_state_balances_the_ma_production_rates(dims, d_t, d_r):
+    n = 50
+    a, b = RNG.uniform(0, 1, n), RNG.uniform(-0.99, 1, n)
+    k, e = RNG.uniform(0.05, 0.66, n), RNG.uniform(0, 1, n)
+    th = theta_st(dims, alpha=a, beta=b, kappa=k, eps=e)
+    tau = T_st(dims, driving="splitting", alpha=a, beta=b, kappa=k, eps=e)
+    xt_rate = xi_t(dims, alpha=a, beta=b, kappa=k, theta=th)
+    xr_rate = xi_r(dims, alpha=a, beta=b, kappa=k, theta=th)
+    x_t = tau * (d_t + d_r) / (d_t + d_r * th)
+    # xi_t* x_t^(3/2) = (1-eps)/2 and theta xi_r* x_t^(3/2) = eps d_t/(2 d_r)
+    np.testing.assert_allclose(xt_rate * x_t**1.5, (1 - e) / 2, atol=1e-12)
+    np.testing.assert_allclose(th * xr_rate * x_t**1.5, e * d_t / (2 * d_r), atol=1e-12)
+    dtau, dth = splitting_rhs(dims, tau, th, alpha=a, beta=b, kappa=k, eps=e)
+    assert np.max(np.abs(dtau)) < 1e-12 and np.max(np.abs(dth)) < 1e-11
+
+
+def test_splitting_hard_inputs_have_documented_values():
+    kw = {"alpha": 0.8, "kappa": 0.5}
+    for e in (0.0, 1.0):                       # regular for beta > -1
+        assert np.isfinite(theta_st("HD", beta=0.0, eps=e, **kw))
+        assert np.isfinite(T_st("HD", driving="splitting", beta=0.0, eps=e, **kw))
+    assert theta_st("HD", beta=0.0, eps=0.0, **kw) == pytest.approx(0.5 / 2.0)
+    # Pidduck: no dissipation, T grows without bound, equipartition
+    assert T_st("HS", driving="splitting", alpha=1.0, beta=1.0, kappa=0.4, eps=0.3) == np.inf
+    assert theta_st("HS", alpha=1.0, beta=1.0, kappa=0.4, eps=0.3) == pytest.approx(1.0)
+    # smooth particles: a smooth gas (T = T_t), no steady theta
+    assert T_st("HD", driving="splitting", beta=-1.0, eps=0.0, **kw) == pytest.approx(
+        (2 / (2 * (1 - 0.64))) ** (2 / 3))
+    assert T_st("HD", driving="splitting", beta=-1.0, eps=1.0, **kw) == 0.0
+    with pytest.warns(DrivenStateWarning, match="1 point"):
+        out = theta_st("HD", beta=[-1.0, 0.0], eps=0.5, **kw)
+    assert np.isnan(out[0]) and np.isfinite(out[1])
+    with pytest.raises(ValueError, match="beta=-1"):
+        theta_st("HD", beta=-1.0, eps=0.5, errors="raise", **kw)
+    with pytest.raises(ValueError, match="eps=1.5"):
+        theta_st("HD", beta=0.0, eps=1.5, **kw)
+
+
+def test_drag_ma_root_is_the_quartic_root_and_sonine_matches_the_appendix():
+    for dims, d in (("HD", 2), ("HS", 3)):
+        for a, x0, g in ((0.6, 0.89, 0.0), (0.9, 1.0, 0.1), (0.3, 0.1, 0.5)):
+            coeffs = [-2 * x0 * g * (d + 2), -(1 - a * a) / d, 2 * x0 * (g * (d + 2) - 1), 0.0,
+                      2 * x0]                      # Article 4 Eq. 18 as an oracle
+            roots = np.roots(coeffs)
+            x = [r.real for r in roots if abs(r.imag) < 1e-12 and r.real > 0][0]
+            ma = drag_state(dims, approx="ma", alpha=a, xi0=x0, gamma=g)
+            assert ma["T_st"] == pytest.approx(x * x, rel=1e-12)
+    # gamma = 0: appendix Eq. Langevin_st_SA line 1 + the corrected a2 line, xi0' = 2 xi0
+    a, d, x0 = 0.6, 2, 0.89
+    m20 = 1 - a * a
+    m40, m21 = (d + 1.5 + a * a) * m20, 3 / 16 * m20
+    m41 = 3 / 32 * (10 * d + 39 + 10 * a * a) * m20 + (d - 1) * (1 + a)
+
+    def eqs(p):
+        t, a2 = p
+        return [1 / t - 1 - (m20 + m21 * a2) / (d * 2 * x0) * np.sqrt(t),
+                a2 - ((d + 2) * m20 - m40) / (m41 - (d + 2) * (m20 + m21)
+                                              + d * (d + 2) * 2 * x0 * t**-1.5)]
+    t, a2 = optimize.fsolve(eqs, [0.8, 0.0], xtol=1e-14)
+    son = drag_state("HD", approx="sonine", alpha=a, xi0=x0, gamma=0.0)
+    assert son["T_st"] == pytest.approx(t, rel=1e-10) and son["a2"] == pytest.approx(a2, rel=1e-8)
+
+
+def test_drag_limits_and_registry():
+    el = drag_state("HS", approx="sonine_a3", alpha=1.0, xi0=2.0, gamma=0.3)
+    assert (el["T_st"], el["a2"], el["a3"]) == (1.0, 0.0, 0.0)
+    weak = drag_state("HD", approx="sonine", alpha=0.7, xi0=1e4, gamma=0.1)  # collisionless
+    assert weak["T_st"] == pytest.approx(1.0, abs=1e-4) and abs(weak["a2"]) < 1e-4
+    grid = drag_state("HD", approx="sonine_a3", alpha=np.linspace(0.2, 1.0, 5), xi0=1.0,
+                      gamma=0.1)
+    assert grid["T_st"].shape == (5,) and np.all(grid["T_st"] <= 1.0)
+    v = evaluate("T_st", "HD", approx="sonine", driving="drag", alpha=0.8, xi0=1.0, gamma=0.1)
+    assert v == pytest.approx(drag_state("HD", approx="sonine", alpha=0.8, xi0=1.0,
+                                         gamma=0.1)["T_st"])
+    assert evaluate("a2_st", "HD", approx="sonine", driving="drag", alpha=0.8, xi0=1.0,
+                    gamma=0.1) > 0
+    with pytest.raises(ValueError, match="approx='sonine' is not allowed for T_st"):
+        evaluate("T_st", "HD", approx="sonine", driving="splitting", alpha=0.8, beta=0.0,
+                 kappa=0.5, eps=0.5)
+    with pytest.raises(ValueError, match="driving='drag' is not allowed for theta_st"):
+        evaluate("theta_st", "HD", driving="drag", alpha=0.8, beta=0.0, kappa=0.5, eps=0.5)
+    with pytest.raises(ValueError, match="xi0 is required"):
+        evaluate("T_st", "HD", driving="drag", alpha=0.8, gamma=0.1)
+
+
+def test_eps_cr_separates_overshooting_trajectories():
+    """Rough disks (0.7, 0.5), kappa = 1/2, T0 = 1.5 T_st, theta0 = 0.1: below eps_cr the MA
+    trajectory (integrated directly) stays above T_st, above it it crosses visibly."""
+    kw = {"alpha": 0.7, "beta": 0.5, "kappa": 0.5}
+    e_cr = eps_cr("HD", T0=1.5, theta0=0.1, **kw)
+    assert 0.2 < e_cr < 0.5
+    t = np.linspace(0, 40, 2001)
+    dev = {}
+    for e in (e_cr - 0.03, e_cr + 0.03):
+        tst = T_st("HD", driving="splitting", eps=e, **kw)
+        r = splitting_evolve("HD", t, T0=1.5 * tst, theta0=0.1, eps=e, **kw)
+        dev[e] = np.min(r["T"] / tst - 1)
+    assert dev[e_cr - 0.03] > -1e-9 and dev[e_cr + 0.03] < -1e-5
+    with pytest.raises(ValueError, match="T0=1.0"):
+        eps_cr("HD", T0=1.0, theta0=0.1, **kw)
+
+
+def test_thermal_distance_is_the_derived_kld_and_convex():
+    r = np.array([0.1, 0.5, 0.9, 1.0, 1.1, 2.0, 10.0])
+    for dims in ("HD", "HS"):
+        f = sp.lambdify(ratio, td_sym(dims))
+        np.testing.assert_allclose(thermal_distance(dims, T=r), f(r), rtol=1e-14)
+        d = thermal_distance(dims, T=r)
+        assert d[3] == 0.0 and np.all(np.delete(d, 3) > 0)
+        rr = np.linspace(0.05, 5, 200)
+        assert np.all(np.diff(thermal_distance(dims, T=rr), 2) > 0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert evaluate("thermal_distance", "HS", T=2.0) == pytest.approx(3 * (1 - np.log(2)))
