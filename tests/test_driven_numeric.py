@@ -70,7 +70,9 @@ def test_splitting_hard_inputs_have_documented_values():
         out = theta_st("HD", beta=[-1.0, 0.0], eps=0.5, **kw)
     assert np.isnan(out[0]) and np.isfinite(out[1])
     with pytest.raises(ValueError, match="beta=-1"):
-        theta_st("HD", beta=-1.0, eps=0.5, errors="raise", **kw)
+        theta_st("HD", beta=[-1.0, 0.0], eps=0.5, errors="raise", **kw)
+    with pytest.raises(ValueError, match="beta=-1"):
+        theta_st("HD", beta=-1.0, eps=0.5, **kw)          # a scalar raises
     with pytest.raises(ValueError, match="eps=1.5"):
         theta_st("HD", beta=0.0, eps=1.5, **kw)
 
@@ -151,3 +153,24 @@ def test_thermal_distance_is_the_derived_kld_and_convex():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert evaluate("thermal_distance", "HS", T=2.0) == pytest.approx(3 * (1 - np.log(2)))
+
+
+def test_cli_eval_driven_contract(capsys):
+    from kinetics_sym.cli.main import main
+
+    split = ["--dims", "HD", "--alpha", "0.8", "--beta", "0", "--kappa", "0.5"]
+    assert main(["eval", "T_st", "--driving", "splitting", "--eps", "0.5", *split]) == 0
+    out, _ = capsys.readouterr()
+    assert float(out) == T_st("HD", driving="splitting", alpha=0.8, beta=0.0, kappa=0.5, eps=0.5)
+    assert main(["eval", "a2_st", "--driving", "drag", "--xi0", "1", "--gamma", "0.1", "--dims",
+                 "HD", "--alpha", "0.8", "--approx", "sonine_a3"]) == 0
+    out, _ = capsys.readouterr()
+    assert float(out) == drag_state("HD", approx="sonine_a3", alpha=0.8, xi0=1.0,
+                                    gamma=0.1)["a2"]
+    for bad in (["eval", "T_st", "--driving", "splitting", "--eps", "1.5", *split],
+                ["eval", "theta_st", "--driving", "splitting", "--eps", "0.5", "--dims", "HD",
+                 "--alpha", "0.8", "--beta", "-1", "--kappa", "0.5"],
+                ["eval", "T_st", "--driving", "shaker", "--eps", "0.5", *split]):
+        assert main(bad) == 2
+        _, err = capsys.readouterr()
+        assert err.count("\n") == 1 and "error" in err

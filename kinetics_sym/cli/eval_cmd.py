@@ -1,6 +1,8 @@
 """``kinetics-sym eval QUANTITY --dims {HD,HS} --alpha A --beta B --kappa K [--theta T] [--X X]``.
 
-Optional quantity parameters: ``--variant`` (Sonine quantities), ``--tail-model`` (gamma_w).
+Optional quantity parameters: ``--variant`` (Sonine quantities), ``--tail-model`` (gamma_w);
+driven states: ``--driving splitting|drag`` with ``--eps`` / ``--xi0 --gamma``, ``--T0 --theta0``
+(eps_cr) and ``--T`` (thermal_distance, T/T_st).
 
 Evaluates a named quantity of the numeric registry (:func:`kinetics_sym.numeric.evaluate`).
 """
@@ -10,7 +12,7 @@ from kinetics_sym.cli._common import emit, parse_float
 
 __all__ = ["register", "run"]
 
-_PARAMS = ("alpha", "beta", "kappa", "theta", "X")
+_PARAMS = ("alpha", "beta", "kappa", "theta", "X", "eps", "xi0", "gamma", "T0", "theta0", "T")
 
 
 def register(subparsers) -> None:
@@ -24,6 +26,7 @@ def register(subparsers) -> None:
     p.add_argument("--approx", default="ma", help="approximation (default: ma)")
     for name in _PARAMS:
         p.add_argument(f"--{name}", metavar=name[0].upper() if name != "X" else "X")
+    p.add_argument("--driving", help="thermostat of a driven-state quantity: splitting or drag")
     p.add_argument("--variant", help="linearisation variant (Sonine quantities only)")
     p.add_argument("--tail-model", dest="tail_model",
                    help="gamma_w closure: loss (default) or loss_gain")
@@ -40,6 +43,8 @@ def run(args) -> int:
         params["variant"] = args.variant
     if getattr(args, "tail_model", None):
         params["tail_model"] = args.tail_model
+    if getattr(args, "driving", None):
+        params["driving"] = args.driving
     value = evaluate(args.quantity, args.dims, approx=args.approx, **params)
     emit(args.quantity, float(value), {"dims": args.dims, "approx": args.approx, **params},
          args.json)

@@ -8,8 +8,8 @@ thermostat): ``T_st`` (splitting: ma; drag: ma | sonine | sonine_a3), ``theta_st
 ma), ``a2_st`` / ``a3_st`` (drag: sonine, sonine_a3 / sonine_a3), ``eps_cr`` (splitting, ma;
 ``T0`` = T(0)/T_st, ``theta0`` = theta(0)) and ``thermal_distance`` (``T`` = T/T_st).
 
-Points where a steady state does not exist are NaN with one counted
-:class:`DrivenStateWarning` (``errors="raise"``: ValueError). Documented values at the hard
+Array points where a steady state does not exist are NaN with one counted
+:class:`DrivenStateWarning` (``errors="raise"``: ValueError); a scalar input raises. Documented values at the hard
 inputs: for the splitting thermostat eps = 0 and eps = 1 are regular (theta_st finite for
 beta > -1); no dissipation (alpha = 1 and |beta| = 1) gives T_st = inf; smooth particles
 (beta = -1) are a smooth gas (T_st = T_t,st = ((1-eps) d_t/(2(1-alpha^2)))^(2/3), 0 at eps = 1,
@@ -50,7 +50,7 @@ def _gen():
 def _nan_points(value, bad, what: str, errors: str):
     bad = np.asarray(bad, dtype=bool)
     if np.any(bad):
-        if errors == "raise":
+        if errors == "raise" or bad.ndim == 0:
             raise ValueError(what)
         warnings.warn(f"{int(bad.sum())} point(s) set to NaN: {what}", DrivenStateWarning,
                       stacklevel=4)
