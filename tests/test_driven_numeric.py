@@ -16,8 +16,11 @@ from kinetics_sym.numeric import evaluate, xi_r, xi_t
 from kinetics_sym.numeric.driven import (
     DrivenStateWarning,
     T_st,
+    drag_evolve,
+    drag_rhs,
     drag_state,
     eps_cr,
+    kovacs_slope,
     splitting_evolve,
     splitting_rhs,
     theta_st,
@@ -174,3 +177,19 @@ def test_cli_eval_driven_contract(capsys):
         assert main(bad) == 2
         _, err = capsys.readouterr()
         assert err.count("\n") == 1 and "error" in err
+
+
+def test_drag_evolution_relaxes_to_the_steady_state_and_kovacs_sign():
+    kw = {"alpha": 0.8, "xi0": 1.0, "gamma": 0.1}
+    st = drag_state("HD", approx="sonine_a3", **kw)
+    r = drag_evolve("HD", [0.0, 5.0, 40.0], approx="sonine_a3", T0=3.0, a20=0.1, **kw)
+    assert r["T"][-1] == pytest.approx(st["T_st"], rel=1e-8)
+    assert r["a2"][-1] == pytest.approx(st["a2"], rel=1e-6)
+    assert np.max(np.abs(drag_rhs("HD", [st["T_st"], st["a2"], st["a3"]], approx="sonine_a3",
+                                  **kw))) < 1e-12
+    # Kovacs (Article 4 Eq. 29): the slope after the jump has the sign of a2_st - a2(t_K)
+    s2 = drag_state("HD", approx="sonine", **kw)["a2"]
+    up = kovacs_slope("HD", approx="sonine", a2_K=s2 - 0.02, **kw)
+    down = kovacs_slope("HD", approx="sonine", a2_K=s2 + 0.02, **kw)
+    assert up > 0 > down
+    assert kovacs_slope("HD", approx="sonine", a2_K=s2, **kw) == pytest.approx(0, abs=1e-12)

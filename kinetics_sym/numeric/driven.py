@@ -32,7 +32,7 @@ from kinetics_sym.numeric.registry import finish, generated, register_quantity
 
 __all__ = ["DrivenStateWarning", "DRIVINGS", "T_st", "theta_st", "a2_st", "a3_st", "eps_cr",
            "thermal_distance", "splitting_rhs", "splitting_evolve", "overshoots",
-           "drag_state"]
+           "drag_state", "drag_rhs", "drag_evolve", "kovacs_slope"]
 
 DRIVINGS = ("splitting", "drag")
 _DRAG_APPROX = ("ma", "sonine", "sonine_a3")
@@ -368,6 +368,58 @@ def a3_st(dims: str, *, driving: str = "drag", approx: str = "sonine_a3", alpha=
     _need(driving, ("drag",), "a3_st")
     return drag_state(dims, approx=approx, alpha=alpha, xi0=xi0, gamma=gamma,
                       errors=errors)["a3"]
+
+
+def drag_rhs(dims: str, state, *, approx: str, alpha, xi0, gamma):
+    """Right-hand sides in t* = nu_b t of the linearised drag equations at ``state``.
+
+    ``state`` = (tau, a2[, a3]) with tau = T/T_b (MA: (tau,)); returns an array of the same
+    length (generated affine coefficients at x = tau^(1/2)).
+    """
+    d = get_dims(dims).name
+    if approx not in _DRAG_APPROX:
+        raise ValueError(f"approx={approx!r} is not allowed for driving=drag; allowed values: "
+                         f"{', '.join(_DRAG_APPROX)}")
+    scheme = "sonine" if approx == "ma" else approx
+    x = np.sqrt(state[0])
+    c = _drag_coeffs(d, scheme, x, alpha, xi0, gamma)
+    cums = dict(zip(_CUMS[approx], state[1:]))
+    return np.array([c[f"{f}_0"] + sum(c[f"{f}_{k}"] * v for k, v in cums.items())
+                     for f in ("tau",) + _CUMS[approx]], dtype=float)
+
+
+def drag_evolve(dims: str, t, *, approx: str = "sonine", T0, a20=0.0, a30=0.0, alpha, xi0,
+                gamma):
+    """Integrate the drag equations from T(0)/T_b = T0, a2(0), a3(0) (LSODA, rtol 1e-10).
+
+    Returns {"t", "T", "a2"[, "a3"]}; t* = nu_b t.
+    """
+    from scipy.integrate import solve_ivp
+
+    p = _required("drag_evolve", T=T0, alpha=alpha, xi0=xi0, gamma=gamma)
+    y0 = [p["T"]] + [float(v) for v in (a20, a30)[:len(_CUMS[approx])]]
+    t = np.asarray(t, dtype=float)
+    sol = solve_ivp(lambda _, y: drag_rhs(dims, y, approx=approx, alpha=p["alpha"],
+                                          xi0=p["xi0"], gamma=p["gamma"]),
+                    (0.0, float(t.max())), y0, t_eval=t, method="LSODA", rtol=1e-10, atol=1e-12)
+    out = {"t": sol.t, "T": sol.y[0]}
+    out.update({k: sol.y[i + 1] for i, k in enumerate(_CUMS[approx])})
+    return out
+
+
+def kovacs_slope(dims: str, *, approx: str = "sonine", alpha, xi0, gamma, a2_K, a3_K=0.0):
+    """d(T/T_b)/dt* right after a Kovacs jump that puts T at the new T_st (Article 4 Eq. 29).
+
+    The tau row is affine in the cumulants and vanishes at the steady state, so the slope is
+    tau_a2 (a2_K - a2_st) [+ tau_a3 (a3_K - a3_st)]. tau_a2 < 0, so its sign (the hump's:
+    upward if > 0) is that of a2_st - a2_K.
+    """
+    if approx == "ma":
+        raise ValueError("approx='ma' has no cumulants, hence no Kovacs hump; allowed values: "
+                         "sonine, sonine_a3")
+    st = drag_state(dims, approx=approx, alpha=alpha, xi0=xi0, gamma=gamma, errors="raise")
+    state = [st["T_st"], a2_K] + ([a3_K] if approx == "sonine_a3" else [])
+    return float(drag_rhs(dims, state, approx=approx, alpha=alpha, xi0=xi0, gamma=gamma)[0])
 
 
 # --------------------------------------------------------------------------- registry
