@@ -62,7 +62,7 @@ def splitting_injection(dims: str = "general") -> dict:
     d<psi>/dt* = <(chi^2/2) nabla^2 psi> (:func:`.fokker_planck.white_noise_adjoint`).
 
     >>> splitting_injection("HD")
-    {'T_t': 1/2 - eps/2, 'T_r': eps}
+    {'T_t': -(eps - 1)/2, 'T_r': eps}
     """
     dt, dr = dims_values(dims)
     inertia = kappa / 4
