@@ -7,8 +7,9 @@ quantities, keyed by ``(name, approx)``. Each topic is one module that registers
 and hooks: :mod:`~kinetics_sym.numeric.ma` (production rates, h_theta, theta_HCS),
 :mod:`~kinetics_sym.numeric.moments` (collisional moments), :mod:`~kinetics_sym.numeric.sonine`
 (+ its root finder :mod:`~kinetics_sym.numeric.sonine_root`), :mod:`~kinetics_sym.numeric.tails`
-(+ :mod:`~kinetics_sym.numeric.tails_gain`). A new topic adds ``numeric/<topic>.py`` and one
-import line below.
+(+ :mod:`~kinetics_sym.numeric.tails_gain`), :mod:`~kinetics_sym.numeric.driven` (driven states,
+over :mod:`~kinetics_sym.numeric.splitting` and :mod:`~kinetics_sym.numeric.drag`). A new topic
+adds ``numeric/<topic>.py`` and one import line below.
 
 >>> theta_hcs("HS", alpha=1.0, beta=1.0, kappa=0.4)   # Pidduck: equipartition
 1.0
