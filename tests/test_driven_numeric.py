@@ -193,3 +193,22 @@ def test_drag_evolution_relaxes_to_the_steady_state_and_kovacs_sign():
     down = kovacs_slope("HD", approx="sonine", a2_K=s2 + 0.02, **kw)
     assert up > 0 > down
     assert kovacs_slope("HD", approx="sonine", a2_K=s2, **kw) == pytest.approx(0, abs=1e-12)
+
+
+def test_mpemba_protocol_of_article_6_standard_effect():
+    """Article 6's protocol: A and B prepared at the steady theta of eps = 0 and eps = 1,
+    T_A(0) > T_B(0) > T_st, relaxing at eps = 0: theta_A < theta_B gives the standard effect
+    (one crossing of T and of the thermal distance); the swapped preparation gives none."""
+    from kinetics_sym.numeric.splitting import mpemba_splitting, splitting_T_st
+
+    kw = {"alpha": 0.8, "beta": 0.0, "kappa": 0.5}
+    th0, th1 = theta_st("HD", eps=0.0, **kw), theta_st("HD", eps=1.0, **kw)
+    tst = splitting_T_st("HD", eps=0.0, **kw)
+    t = np.linspace(0, 30, 3001)
+    r = mpemba_splitting("HD", t, A=(2 * tst, th0), B=(1.6 * tst, th1), eps=0.0, **kw)
+    assert r["event"] == "standard" and len(r["t_T"]) == 1 and 1.0 < r["t_T"][0] < 3.0
+    a = splitting_evolve("HD", [r["t_T"][0]], T0=2 * tst, theta0=th0, eps=0.0, **kw)["T"]
+    b = splitting_evolve("HD", [r["t_T"][0]], T0=1.6 * tst, theta0=th1, eps=0.0, **kw)["T"]
+    assert a[0] == pytest.approx(b[0], rel=1e-4)
+    swapped = mpemba_splitting("HD", t, A=(2 * tst, th1), B=(1.6 * tst, th0), eps=0.0, **kw)
+    assert swapped["event"] == "none" and swapped["t_T"] == []

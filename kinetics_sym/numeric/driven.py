@@ -34,6 +34,7 @@ from kinetics_sym.numeric.drag import (
 from kinetics_sym.numeric.registry import register_quantity
 from kinetics_sym.numeric.splitting import (
     eps_cr,
+    mpemba_splitting,
     overshoots,
     splitting_evolve,
     splitting_rhs,
@@ -45,7 +46,7 @@ from kinetics_sym.numeric.thermostat import DrivenStateWarning, check_errors, ne
 
 __all__ = ["DrivenStateWarning", "DRIVINGS", "T_st", "theta_st", "a2_st", "a3_st", "eps_cr",
            "thermal_distance", "splitting_rhs", "splitting_evolve", "overshoots",
-           "drag_state", "drag_rhs", "drag_evolve", "kovacs_slope"]
+           "drag_state", "drag_rhs", "drag_evolve", "kovacs_slope", "mpemba_splitting"]
 
 DRIVINGS = ("splitting", "drag")
 

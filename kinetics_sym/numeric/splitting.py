@@ -22,7 +22,7 @@ from kinetics_sym.numeric.thermostat import (
 )
 
 __all__ = ["theta_st", "splitting_T_st", "splitting_rhs", "splitting_evolve", "overshoots",
-           "eps_cr", "thermal_distance"]
+           "eps_cr", "thermal_distance", "mpemba_splitting"]
 
 
 def splitting_state(dims, alpha, beta, kappa, eps, errors):
@@ -195,3 +195,37 @@ def splitting_T_st(dims: str, *, alpha, beta, kappa, eps):
     """T_st/T_wn of the splitting thermostat, MA (Article 6 Eqs. 26); see :func:`T_st`."""
     p = required("T_st", alpha=alpha, beta=beta, kappa=kappa, eps=eps)
     return finish(splitting_state(dims, p["alpha"], p["beta"], p["kappa"], p["eps"], "nan")[1])
+
+
+def _crossings(t, diff, floor):
+    s = np.sign(np.where(np.abs(diff) <= floor, 0.0, diff))
+    s = s[s != 0]
+    ts = t[np.abs(diff) > floor]
+    idx = np.nonzero(np.diff(s))[0]
+    return [float(0.5 * (ts[i] + ts[i + 1])) for i in idx]
+
+
+def mpemba_splitting(dims: str, t, *, A, B, eps, alpha, beta, kappa) -> dict:
+    """Mpemba prediction (MA) for two samples relaxing under the same splitting thermostat.
+
+    ``A`` and ``B`` are (T(0)/T_wn, theta(0)), A initially further from T_st. Following
+    Article 6 (Table phenom_ME of the thesis), the effect is read off the thermal distances
+    D(T/T_st) (:func:`thermal_distance`): an odd number of crossings of D_A and D_B is a
+    Mpemba effect; it is ``"standard"`` when T_A and T_B also cross an odd number of times and
+    ``"overshoot"`` when they do not (B overshoots T_st). Crossings are located on the time
+    grid ``t`` (differences below 1e-9 are ignored).
+
+    Returns {"event": "standard" | "overshoot" | "none", "t_T": [...], "t_D": [...]} with the
+    crossing times of the T curves and of the D curves (t* = nu_wn t).
+    """
+    t = np.asarray(t, dtype=float)
+    tst = float(splitting_T_st(dims, alpha=alpha, beta=beta, kappa=kappa, eps=eps))
+    kw = {"alpha": alpha, "beta": beta, "kappa": kappa, "eps": eps}
+    ra = splitting_evolve(dims, t, T0=A[0], theta0=A[1], **kw)
+    rb = splitting_evolve(dims, t, T0=B[0], theta0=B[1], **kw)
+    t_T = _crossings(t, ra["T"] - rb["T"], 1e-9 * tst)
+    da = thermal_distance(dims, T=ra["T"] / tst)
+    db = thermal_distance(dims, T=rb["T"] / tst)
+    t_D = _crossings(t, da - db, 1e-12)
+    event = "none" if len(t_D) % 2 == 0 else ("standard" if len(t_T) % 2 else "overshoot")
+    return {"event": event, "t_T": t_T, "t_D": t_D}
