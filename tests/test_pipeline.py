@@ -14,7 +14,7 @@ CHEAP = ["two_body", "production_rates"]
 
 
 def test_registry_lists_every_topic_with_its_files():
-    assert list(TOPICS) == ["two_body", "production_rates", "moments", "tails", "sonine"]
+    assert list(TOPICS) == ["two_body", "production_rates", "moments", "tails", "sonine", "driven"]
     for topic in TOPICS.values():
         assert topic.description and (topic.generated or topic.tables)
         assert (ROOT / "derivations" / f"{topic.name}.py").is_file(), topic.name
