@@ -1,4 +1,4 @@
-"""Langevin drag (Articles 1 and 4): BFPE moment equations, MA quartic, Sonine steady states, limits.
+"""Langevin drag (Articles 1, 4): BFPE moment equations, MA quartic, Sonine steady states, limits.
 
 Published formulas are oracles only: thesis Eqs. Langevin_st_SA (first line), T_Langevin_ev and
 Stochastic_st_SA (van Noije & Ernst's a2), with the appendix's mu coefficients, and Article 4's
@@ -48,7 +48,8 @@ def test_drag_adjoint_matches_explicit_coordinates():
 def _thesis_mu(d, a):
     """Appendix coefficients (thesis normalisation mu_2^(0) = 1 - alpha^2)."""
     m20 = 1 - a**2
-    return {"m20": m20, "m40": (d + sp.Rational(3, 2) + a**2) * m20, "m21": sp.Rational(3, 16) * m20,
+    return {"m20": m20, "m40": (d + sp.Rational(3, 2) + a**2) * m20,
+            "m21": sp.Rational(3, 16) * m20,
             "m41": sp.Rational(3, 32) * (10 * d + 39 + 10 * a**2) * m20 + (d - 1) * (1 + a)}
 
 
@@ -152,7 +153,8 @@ def test_ma_quartic_has_one_positive_root_in_unit_interval():
     c = drag_ma_quartic("HD")
     rng = np.random.default_rng(0)
     for _ in range(30):
-        pt = {alpha: rng.uniform(0, 1), xi0: 10 ** rng.uniform(-2, 2), gamma_drag: rng.uniform(0, 1)}
+        pt = {alpha: rng.uniform(0, 1), xi0: 10 ** rng.uniform(-2, 2),
+              gamma_drag: rng.uniform(0, 1)}
         coeffs = [float(ci.subs(pt)) for ci in c]
         roots = np.roots(coeffs)
         pos = [r.real for r in roots if abs(r.imag) < 1e-12 and r.real > 0]

@@ -1,12 +1,12 @@
 """Driven steady states, DSMC (kinetics_sym.dsmc.run_scene) vs theory: splitting thermostat (MA)
 and quadratic Langevin drag (Sonine).
 
-Splitting thermostat: rough disks alpha = 0.8, beta = 0, kappa = 1/2, eps = 1/2 (docs/scenes/splitting.toml), four
-replicas at small N. The window is 4 replica SEMs plus the Maxwellian approximation's own gap
-(the MA neglects the cumulants; reference run N = 1e4 x 4, docs/driven.md: theta 1.3% and T
-0.4% below the MA, plus up to ~1% of operator-splitting bias at collision_prob = 0.02). Negative
-controls: the same window must reject the competing values (the eps-independent eps = 0 state,
-the HCS theta, and the MA at eps = 0.45 and 0.55).
+Splitting thermostat: rough disks alpha = 0.8, beta = 0, kappa = 1/2, eps = 1/2
+(docs/scenes/splitting.toml), four replicas at small N. The window is 4 replica SEMs plus the
+Maxwellian approximation's own gap (the MA neglects the cumulants; reference run N = 1e4 x 4,
+docs/driven.md: theta 1.3% and T 0.4% below the MA, plus up to ~1% of operator-splitting bias at
+collision_prob = 0.02). Negative controls: the same window must reject the competing values (the
+eps-independent eps = 0 state, the HCS theta, and the MA at eps = 0.45 and 0.55).
 """
 import pytest
 

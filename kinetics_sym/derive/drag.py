@@ -42,8 +42,8 @@ from kinetics_sym.derive.sonine import smooth_moment_from_cumulants
 from kinetics_sym.symbols import K_dt, T_b, a2, a3, d_t, gamma_drag, tau, xi0
 
 __all__ = ["SCHEMES", "x_sqrt", "drag_bath_rates", "drag_evolution", "drag_ma_quartic",
-           "drag_cumulant_system", "drag_steady_cumulants", "drag_steady_residual", "drag_a2_source",
-           "drag_gamma_critical"]
+           "drag_cumulant_system", "drag_steady_cumulants", "drag_steady_residual",
+           "drag_a2_source", "drag_gamma_critical"]
 
 SCHEMES = ("ma", "sonine", "sonine_a3")
 #: x = (T/T_ref)^(1/2): the steady-state unknown (polynomial equations in x).

@@ -10,12 +10,13 @@ ma), ``a2_st`` / ``a3_st`` (drag: sonine, sonine_a3 / sonine_a3), ``eps_cr`` (sp
 ``T0`` = T(0)/T_st, ``theta0`` = theta(0)) and ``thermal_distance`` (``T`` = T/T_st).
 
 Array points where a steady state does not exist are NaN with one counted
-:class:`DrivenStateWarning` (``errors="raise"``: ValueError); a scalar input raises. Documented values at the hard
-inputs: for the splitting thermostat eps = 0 and eps = 1 are regular (theta_st finite for
-beta > -1); no dissipation (alpha = 1 and |beta| = 1) gives T_st = inf; smooth particles
-(beta = -1) are a smooth gas (T_st = T_t,st = ((1-eps) d_t/(2(1-alpha^2)))^(2/3), 0 at eps = 1,
-inf at alpha = 1) with no steady theta (NaN + warning). For drag, gamma = 0 is linear drag and
-alpha = 1 gives the bath's Maxwellian (T_st = 1, a2 = a3 = 0) exactly.
+:class:`DrivenStateWarning` (``errors="raise"``: ValueError); a scalar input raises. Documented
+values at the hard inputs: for the splitting thermostat eps = 0 and eps = 1 are regular
+(theta_st finite for beta > -1); no dissipation (alpha = 1 and |beta| = 1) gives T_st = inf;
+smooth particles (beta = -1) are a smooth gas (T_st = T_t,st = ((1-eps)
+d_t/(2(1-alpha^2)))^(2/3), 0 at eps = 1, inf at alpha = 1) with no steady theta (NaN + warning).
+For drag, gamma = 0 is linear drag and alpha = 1 gives the bath's Maxwellian (T_st = 1, a2 = a3
+= 0) exactly.
 
 >>> round(T_st("HD", driving="drag", alpha=1.0, xi0=1.0, gamma=0.1), 12)
 1.0
