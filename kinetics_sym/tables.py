@@ -5,6 +5,10 @@
 * ``theta_hcs_ma``: theta_HCS (MA, Eq. expr_theta_M) over an (alpha, beta) grid for uniform
   disks (kappa = 1/2) and spheres (kappa = 2/5), from the numeric API.
 
+The ``.tex`` tables print the structured forms of :mod:`kinetics_sym.latex` (physical
+combinations; Table EPR_2body grouped by two-body average); the CSV files keep the derived
+expressions as they are (``latex`` and ``sympy`` columns).
+
 Numbers are printed with 12 significant digits so that the text does not depend on last-bit
 differences of ``pow`` between platforms.
 """
@@ -16,9 +20,10 @@ import io
 import numpy as np
 import sympy as sp
 
-from kinetics_sym import numeric
+from kinetics_sym import latex, numeric
 
 __all__ = ["format_epr_2body", "format_energy_production_rates", "format_theta_hcs",
+           "structured_epr_row",
            "THETA_GRID", "UNIFORM_KAPPA"]
 
 #: kappa of uniform disks and spheres (thesis Sec. IRHS).
@@ -57,11 +62,24 @@ def _psi_latex(key: str) -> str:
     return _PSI_LATEX.get(key, rf"\texttt{{{key}}}")
 
 
+def _average_latex(monomial) -> str:
+    """<<m>> of a two-body monomial, as the thesis writes the averages."""
+    return rf"\langle\!\langle {sp.latex(monomial)} \rangle\!\rangle"
+
+
+def structured_epr_row(expr) -> latex.Structured:
+    """A Table EPR_2body entry as sum of structured coefficients times two-body averages."""
+    from kinetics_sym.derive.two_body import two_body_monomials
+
+    return latex.structure_grouped(two_body_monomials(expr), _average_latex)
+
+
 def format_epr_2body(table: dict) -> dict[str, str]:
     """CSV and LaTeX of Table EPR_2body from ``derive.two_body.epr_two_body_table()``."""
     rows = [["psi", "latex", "sympy"]]
     rows += [[k, _latex(v), sp.sstr(v, order="lex")] for k, v in table.items()]
-    tex_rows = [rf"${_psi_latex(k)}$ & ${_latex(v)}$" for k, v in table.items()]
+    tex_rows = [rf"${_psi_latex(k)}$ & ${structured_epr_row(v).latex()}$"
+                for k, v in table.items()]
     tex = _tex_table(
         r"Collisional integrals $\mathcal{I}[\psi|\phi,\phi]/\mathcal{I}_0$ as two-body "
         r"averages, as derived (cf.\ thesis Table EPR\_2body).", "tab:EPR_2body",
@@ -76,7 +94,8 @@ def format_energy_production_rates(rates_by_dims: dict[str, dict]) -> dict[str, 
     for dims, rates in rates_by_dims.items():
         rows += [[k, dims, _latex(v), sp.sstr(v, order="lex")] for k, v in rates.items()]
     general = rates_by_dims["general"]
-    tex_rows = [rf"${_RATE_LATEX.get(k, k)}$ & ${_latex(v)}$" for k, v in general.items()]
+    tex_rows = [rf"${_RATE_LATEX.get(k, k)}$ & ${latex.structure(v).latex()}$"
+                for k, v in general.items()]
     tex = _tex_table(
         r"Collisional production rates under the Maxwellian approximation, as derived "
         r"(cf.\ thesis Table energy\_production\_rates).", "tab:energy_production_rates",

@@ -1,25 +1,37 @@
-"""``kinetics-sym latex QUANTITY [--dims general|HD|HS]``: the derived expression as LaTeX.
+"""``kinetics-sym latex QUANTITY [--dims general|HD|HS] [--form structured|expanded]``.
 
-Goes through the derive layer (SymPy is imported lazily, only by this command). Quantities:
-``zeta_Omega``, ``xi_t``, ``xi_r``, ``zeta`` (Table energy_production_rates, MA), ``h_theta``,
-``theta_hcs`` (Eq. expr_theta_M), ``mu_P_Q_R`` (collisional moment mu_PQ^(R), Maxwellian) and the
-tail exponents ``gamma_c``, ``gamma_w``, ``gamma_cw`` (in the HCS moments mu20, mu02).
+Prints a derived expression as LaTeX. Goes through the derive layer (SymPy is imported lazily,
+only by this command). Quantities: ``zeta_Omega``, ``xi_t``, ``xi_r``, ``zeta`` (Table
+energy_production_rates, MA), ``h_theta``, ``theta_hcs`` (Eq. expr_theta_M), ``mu_P_Q_R``
+(collisional moment mu_PQ^(R), Maxwellian), the tail exponents ``gamma_c``, ``gamma_w``,
+``gamma_cw`` (in the HCS moments mu20, mu02) and the Sonine quantities.
+
+``--form structured`` (default) prints the form of :mod:`kinetics_sym.latex`: grouped in the
+physical combinations (1 - alpha^2), (1 - beta^2), (1 + kappa), with theta_hcs written through
+h_theta, printed beside it. ``--form expanded`` prints the derived expression as it is.
+``--op-counts`` prints the markdown table of operation counts recorded in docs/latex.md.
 """
 from __future__ import annotations
 
 import re
 
-__all__ = ["register", "run", "derived_expression", "LATEX_QUANTITIES"]
+__all__ = ["register", "run", "derived_expression", "structured_form", "op_count_rows",
+           "op_count_markdown", "LATEX_QUANTITIES", "FORMS", "DOC_QUANTITIES"]
 
 LATEX_QUANTITIES = ("zeta_Omega", "xi_t", "xi_r", "zeta", "h_theta", "theta_hcs", "mu_P_Q_R",
                     "gamma_c", "gamma_w", "gamma_cw")
 _DIMS = ("general", "HD", "HS")
+FORMS = ("structured", "expanded")
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("latex", help="print a derived expression as LaTeX")
-    p.add_argument("quantity", help=f"one of {', '.join(LATEX_QUANTITIES)}")
+    p.add_argument("quantity", nargs="?", help=f"one of {', '.join(LATEX_QUANTITIES)}")
     p.add_argument("--dims", default="general", help="general (default), HD or HS")
+    p.add_argument("--form", default="structured",
+                   help="structured (default: physical combinations) or expanded")
+    p.add_argument("--op-counts", action="store_true",
+                   help="print the operation-count table of docs/latex.md and exit")
     p.set_defaults(func=run)
 
 
@@ -53,11 +65,68 @@ def derived_expression(quantity: str, dims: str = "general"):
                      f"{', '.join(LATEX_QUANTITIES)}")
 
 
+def structured_form(quantity: str, dims: str = "general"):
+    """The structured form (:class:`kinetics_sym.latex.Structured`) of ``quantity``.
+
+    theta_hcs is written through the named sub-expression h_theta (thesis Eq. expr_theta_M).
+    """
+    from kinetics_sym import latex
+
+    expr = derived_expression(quantity, dims)
+    names = None
+    if quantity == "theta_hcs":
+        from kinetics_sym.derive import production
+
+        names = {latex.H_THETA: production.h_theta(dims)}
+    return latex.structure(expr, names)
+
+
 def run(args) -> int:
     import sympy as sp
 
-    print(sp.latex(derived_expression(args.quantity, args.dims)))
+    if args.form not in FORMS:
+        raise ValueError(f"form={args.form!r} is not allowed; allowed values: "
+                         f"{', '.join(FORMS)}")
+    if args.op_counts:
+        print(op_count_markdown(), end="")
+        return 0
+    if args.quantity is None:
+        raise ValueError(f"quantity is required; allowed values: {', '.join(LATEX_QUANTITIES)}")
+    if args.form == "expanded":
+        print(sp.latex(derived_expression(args.quantity, args.dims)))
+    else:
+        print(structured_form(args.quantity, args.dims).latex())
     return 0
+
+
+#: (quantity, dims) rows of the operation-count table of docs/latex.md.
+DOC_QUANTITIES = tuple((q, d) for q in ("zeta_Omega", "xi_t", "xi_r", "zeta", "h_theta",
+                                        "theta_hcs") for d in _DIMS) + tuple(
+    (q, d) for q in ("gamma_c", "gamma_w", "gamma_cw", "mu_2_0_0", "mu_0_2_0", "mu_4_0_0",
+                     "a2_hcs", "a3_hcs") for d in _DIMS) + tuple(
+    (q, d) for q in ("theta_hcs_sonine", "a20_hcs", "a02_hcs", "a11_hcs") for d in ("HD", "HS"))
+
+
+def op_count_rows(rows=DOC_QUANTITIES) -> list[tuple[str, str, int, int]]:
+    """(quantity, dims, structured ops, expanded ops) with ``sympy.count_ops``.
+
+    Named sub-expressions count once (theta_hcs: the main line plus h_theta).
+    """
+    import sympy as sp
+
+    out = []
+    for quantity, dims in rows:
+        form = structured_form(quantity, dims)
+        out.append((quantity, dims, form.count_ops(),
+                    int(sp.count_ops(derived_expression(quantity, dims)))))
+    return out
+
+
+def op_count_markdown(rows=DOC_QUANTITIES) -> str:
+    """The markdown table of :func:`op_count_rows` written to docs/latex.md."""
+    lines = ["| quantity | dims | structured | expanded |", "|---|---|---:|---:|"]
+    lines += [f"| `{q}` | {d} | {s} | {e} |" for q, d, s, e in op_count_rows(rows)]
+    return "\n".join(lines) + "\n"
 
 
 _SONINE = ("a2_hcs", "a3_hcs", "theta_hcs_sonine", "a20_hcs", "a02_hcs", "a11_hcs", "a00_1_hcs")
