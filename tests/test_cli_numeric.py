@@ -111,7 +111,7 @@ def test_latex_prints_the_derived_expression(quantity, capsys):
 
     from kinetics_sym.cli.latex_cmd import derived_expression
 
-    code, out, _ = _run(["latex", quantity, "--dims", "HD"], capsys)
+    code, out, _ = _run(["latex", quantity, "--dims", "HD", "--form", "expanded"], capsys)
     assert code == 0
     assert out.strip() == sp.latex(derived_expression(quantity, "HD"))
     code, out, _ = _run(["latex", quantity], capsys)

@@ -101,7 +101,8 @@ def test_equality_check_fails_on_a_wrong_form():
         _assert_structured_equal(wrong, derived_expression("xi_t", "HD"))
 
 
-@pytest.mark.parametrize("quantity", ["mu_2_0_0", "a2_hcs", "a20_hcs"])
+@pytest.mark.parametrize("quantity", ["mu_2_0_0", "a2_hcs",
+                                      pytest.param("a20_hcs", marks=pytest.mark.slow)])
 def test_other_quantities_structured_exactly(quantity):
     derived = derived_expression(quantity, "HD")
     form = structured_form(quantity, "HD")
@@ -131,6 +132,30 @@ def test_rates_print_in_physical_combinations():
     assert h.startswith(r"- \frac{1}{2} + ") and r"1 - \alpha^{2}" in h and r"1 - \beta^{2}" in h
 
 
+def thesis_comparison_lines(dims: str) -> list[str]:
+    """Rows "| quantity | dims | structured | thesis printed | thesis evaluated |" of
+    docs/latex.md (theta_hcs: main line plus h_theta, for both sides)."""
+    printed = thesis_printed(dims)
+    lines = []
+    for name in RATES + ("h_theta", "theta_hcs"):
+        if name == "theta_hcs":
+            tp = sp.count_ops(printed["theta_main"]) + sp.count_ops(printed["h_theta"])
+            te = (sp.count_ops(printed["theta_main"].doit())
+                  + sp.count_ops(printed["h_theta"].doit()))
+        else:
+            tp, te = sp.count_ops(printed[name]), sp.count_ops(printed[name].doit())
+        lines.append(f"| `{name}` | {dims} | {structured_form(name, dims).count_ops()} | {tp} "
+                     f"| {te} |")
+    return lines
+
+
+def test_doc_thesis_comparison_is_current():
+    doc = (ROOT / "docs" / "latex.md").read_text()
+    for dims in DIMS:
+        for line in thesis_comparison_lines(dims):
+            assert line in doc, f"docs/latex.md is stale: {line!r}"
+
+
 @pytest.mark.parametrize("dims", ["HD", "HS"])
 def test_thesis_forms_equal_derived_and_are_not_shorter(dims):
     """Thesis Table energy_production_rates and Eq. expr_theta_M: the printed forms equal the
@@ -143,7 +168,9 @@ def test_thesis_forms_equal_derived_and_are_not_shorter(dims):
         assert_sym_equal(printed[name].doit(), derived)
         ours = structured_form(name, dims).count_ops()
         assert ours <= min(sp.count_ops(printed[name]), sp.count_ops(printed[name].doit())), name
-    theirs = sp.count_ops(printed["theta_main"]) + sp.count_ops(printed["h_theta"].doit())
+    theirs = min(sp.count_ops(printed["theta_main"]) + sp.count_ops(printed["h_theta"]),
+                 sp.count_ops(printed["theta_main"].doit())
+                 + sp.count_ops(printed["h_theta"].doit()))
     assert structured_form("theta_hcs", dims).count_ops() <= theirs
 
 

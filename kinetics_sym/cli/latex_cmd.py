@@ -99,12 +99,12 @@ def run(args) -> int:
     return 0
 
 
-#: (quantity, dims) rows of the operation-count table of docs/latex.md.
+#: (quantity, dims) rows of the operation-count table of docs/latex.md. The rough Sonine
+#: matrices (a20_hcs, ...) print structured too, entry by entry, but take minutes each.
 DOC_QUANTITIES = tuple((q, d) for q in ("zeta_Omega", "xi_t", "xi_r", "zeta", "h_theta",
-                                        "theta_hcs") for d in _DIMS) + tuple(
-    (q, d) for q in ("gamma_c", "gamma_w", "gamma_cw", "mu_2_0_0", "mu_0_2_0", "mu_4_0_0",
-                     "a2_hcs", "a3_hcs") for d in _DIMS) + tuple(
-    (q, d) for q in ("theta_hcs_sonine", "a20_hcs", "a02_hcs", "a11_hcs") for d in ("HD", "HS"))
+                                        "theta_hcs", "gamma_c", "gamma_w", "gamma_cw",
+                                        "mu_2_0_0", "mu_0_2_0", "mu_4_0_0", "a2_hcs", "a3_hcs")
+                       for d in _DIMS)
 
 
 def op_count_rows(rows=DOC_QUANTITIES) -> list[tuple[str, str, int, int]]:

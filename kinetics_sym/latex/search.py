@@ -1,4 +1,4 @@
-"""LaTeX a physicist would print: derived expressions in the physical combinations of the field.
+"""The structuring search: a derived expression -> an unevaluated tree in physical combinations.
 
 The derive layer returns canonical (factored or fully expanded) SymPy expressions. This module
 turns one into a *structured form*: an unevaluated SymPy tree grouped in the combinations the
@@ -12,16 +12,20 @@ form is computed from the derived expression by a fixed algorithm, never typed i
    factors are printed as physical combinations, (1 + beta), (1 - beta), (1 + kappa), and a
    pair (1 - beta)(1 + beta) as (1 - beta^2).
 3. The remaining polynomial is split about the physical anchors in a fixed order of *split
-   variables*: the Sonine cumulants about 0, alpha about the elastic point alpha = 1 (in powers
-   of 1 - alpha^2 when the dependence is even, else of 1 - alpha), beta about the Pidduck point
-   beta = 1 (in powers of 1 - beta). Each coefficient is structured the same way with the
-   remaining split variables, either inside one bracket under the common prefactor or as its
-   own cancelled term.
-4. Among the candidates of every step (the factored polynomial, the polynomial as is or
-   collected in each of its symbols, the splits above) the one with the fewest ``sympy.count_ops``
-   wins; ties go to the first candidate in that fixed order. A candidate in the reduced
-   coefficients abar = (1 + alpha)/2, bbar = kappa (1 + beta)/(2 (1 + kappa)) (thesis Eq.
-   red_coef_rest) competes the same way. ``simplify`` is never called.
+   variables* (:data:`SPLIT_ORDER`): the Sonine cumulants about 0, alpha about the elastic point
+   alpha = 1 (in powers of 1 - alpha^2 when the dependence is even, else of 1 - alpha), beta
+   about the Pidduck point beta = 1 (in powers of 1 - beta; a linear dependence also by its
+   values at beta = +-1). Each coefficient is structured the same way with the remaining split
+   variables: inside one bracket under the common prefactor, as its own cancelled term, or as
+   "value at the anchor + leading coefficient x [combination + rest]" (thesis Eq.
+   expr_theta_M's form of h_theta).
+4. Among the candidates of every step (the splits above, then the factored polynomial, the
+   polynomial as is or collected in each of its symbols) the one with the fewest
+   ``sympy.count_ops`` wins; ties go to the first candidate in that fixed order. For expressions
+   odd in alpha a rewrite in the reduced coefficients abar = (1 + alpha)/2,
+   bbar = kappa (1 + beta)/(2 (1 + kappa)) (thesis Eq. red_coef_rest) competes the same way.
+   The derived expression itself is a candidate, so no form is longer than it.
+   ``simplify`` is never called.
 
 The structured tree is exact: :meth:`Structured.value` rebuilds the evaluated expression, and
 ``tests/test_latex.py`` proves it equal to the derived one with
@@ -29,21 +33,22 @@ The structured tree is exact: :meth:`Structured.value` rebuilds the evaluated ex
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import lru_cache
 
 import sympy as sp
 
-from kinetics_sym.symbols import a00_1, a02, a11, a2, a3, a20, alpha, beta, d_r, d_t, kappa
-from kinetics_sym.symbols import X, theta
+from kinetics_sym.derive import two_body as _two_body
+from kinetics_sym.latex.form import Structured, tree_ops
+from kinetics_sym.symbols import X, a00_1, a02, a11, a2, a3, a20, alpha, beta, d_r, d_t, kappa
+from kinetics_sym.symbols import theta
 
-__all__ = ["Structured", "structure", "structure_grouped", "expanded", "H_THETA", "ABAR", "BBAR", "SPLIT_ORDER"]
+__all__ = ["structure_expression", "structure_groups", "H_THETA", "ABAR", "BBAR", "SPLIT_ORDER"]
 
 #: Symbol of the named sub-expression h_theta (thesis Eq. expr_theta_M).
 H_THETA = sp.Symbol("h_theta")
-#: Reduced coefficients of restitution as printed symbols (thesis Eq. red_coef_rest).
-ABAR = sp.Symbol(r"\bar{\alpha}")
-BBAR = sp.Symbol(r"\bar{\beta}")
+#: Reduced coefficients of restitution as printed symbols (thesis Eq. red_coef_rest), the
+#: symbols of Table EPR_2body.
+ABAR, BBAR = _two_body.ABAR, _two_body.BBAR
 _REDUCED = {ABAR: (1 + alpha) / 2, BBAR: kappa * (1 + beta) / (2 * (1 + kappa))}
 #: Split variables, in order, with their anchors: cumulants about 0, alpha about the elastic
 #: point, beta about the Pidduck point.
@@ -138,9 +143,8 @@ def _tree(expr):
     return expr.func(*[_tree(a) for a in expr.args])
 
 
-@lru_cache(maxsize=4096)
 def _ops(tree) -> int:
-    return int(sp.count_ops(tree))
+    return tree_ops(tree)
 
 
 def _best(candidates):
@@ -260,7 +264,7 @@ def _structure_rational(expr, splits):
 
     if big == 1:
         return frac([sign_n] + pre_f)
-    candidates = [frac([sign_n] + pre_f + [_best(_poly_candidates(big))])]
+    candidates = []  # splits first: on ties "2 abar + (d_t - 1) bbar" beats the plain sum
     for i, (var, anchor) in enumerate(splits):
         if var not in big.free_symbols:
             continue
@@ -275,6 +279,7 @@ def _structure_rational(expr, splits):
                                     for combo, c in parts]))
             candidates += _anchored(pre, parts, splits[i:])
         break
+    candidates.append(frac([sign_n] + pre_f + [_best(_poly_candidates(big))]))
     return _best(candidates)
 
 
@@ -337,51 +342,6 @@ def _structure_expr(expr, splits):
     return _mul([const, tree])
 
 
-# --------------------------------------------------------------------------------- result
-@dataclass(frozen=True)
-class Structured:
-    """A printed form: an unevaluated tree plus named sub-expressions printed beside it.
-
-    Attributes
-    ----------
-    expr : sympy.Expr or sympy.Matrix
-        Unevaluated tree (``sympy.Add/Mul/Pow`` with ``evaluate=False``), free in the symbols of
-        ``names``.
-    names : tuple of (sympy.Symbol, tree)
-        Named sub-expressions, e.g. ``(H_THETA, <structured h_theta>)``.
-    order : str or None
-        ``order`` of ``sympy.latex`` ("none": the tree's own order).
-    atoms : tuple of (sympy.Symbol, sympy.Expr)
-        Printed placeholders (e.g. two-body averages <<...>>) and what they stand for.
-    """
-
-    expr: object
-    names: tuple = ()
-    order: str | None = "none"
-    atoms: tuple = ()
-
-    def value(self):
-        """The evaluated SymPy expression (names substituted)."""
-        value = self.expr.doit() if not isinstance(self.expr, sp.MatrixBase) else \
-            self.expr.applyfunc(lambda e: e.doit())
-        for sym, tree in reversed(self.names):
-            value = value.subs(sym, tree.doit())
-        return value.subs(dict(self.atoms)) if self.atoms else value
-
-    def count_ops(self) -> int:
-        """``sympy.count_ops`` of the printed tree plus those of its named sub-expressions
-        (a matrix: the sum over its entries)."""
-        trees = list(self.expr) if isinstance(self.expr, sp.MatrixBase) else [self.expr]
-        return sum(_ops(t) for t in trees) + sum(_ops(t) for _, t in self.names)
-
-    def latex(self) -> str:
-        """LaTeX text: the expression, then ``, \\quad name = definition`` for each name."""
-        def tex(e):
-            return sp.latex(e, order=self.order)
-        parts = [tex(self.expr)] + [f"{tex(s)} = {tex(t)}" for s, t in self.names]
-        return r", \quad ".join(parts)
-
-
 def _with_reduced(expr, splits):
     """Candidate in the reduced coefficients abar, bbar (None if alpha or beta is absent)."""
     if not {alpha, beta} <= expr.free_symbols or expr.subs(alpha, -alpha) == expr:
@@ -395,8 +355,8 @@ def _with_reduced(expr, splits):
     return Structured(tree, names)
 
 
-def structure(expr, names: dict | None = None, splits=SPLIT_ORDER) -> Structured:
-    """The structured (printed) form of a derived expression.
+def structure_expression(expr, names: dict | None = None, splits=SPLIT_ORDER) -> Structured:
+    """The structured (printed) form of a derived expression (uncached).
 
     Parameters
     ----------
@@ -411,12 +371,6 @@ def structure(expr, names: dict | None = None, splits=SPLIT_ORDER) -> Structured
     Returns
     -------
     Structured
-
-    Examples
-    --------
-    >>> from kinetics_sym.symbols import alpha, d_t
-    >>> structure((1 - alpha**2) / d_t + (1 - alpha**2)**2).latex()
-    '\\\\left(1 - \\\\alpha^{2}\\\\right)^{2} + \\\\frac{1 - \\\\alpha^{2}}{d_{t}}'
     """
     if isinstance(expr, sp.MatrixBase):
         return Structured(sp.ImmutableMatrix(expr.applyfunc(
@@ -426,7 +380,7 @@ def structure(expr, names: dict | None = None, splits=SPLIT_ORDER) -> Structured
         expr = expr.xreplace({sub: sym}).xreplace({sub**2: sym**2})
         if expr.has(sub) or not expr.has(sym):
             raise ValueError(f"names: {sym} does not name a sub-expression of the expression")
-        named.append((sym, structure(sub, splits=splits)))
+        named.append((sym, structure_expression(sub, splits=splits)))
     expr = sp.sympify(expr)
     main = _best([_structure_expr(expr, splits), _tree(expr)])  # never longer than derived
     inner = tuple(n for _, s in named for n in s.names)
@@ -437,20 +391,8 @@ def structure(expr, names: dict | None = None, splits=SPLIT_ORDER) -> Structured
     return plain
 
 
-def structure_grouped(groups: dict, label, splits=((ABAR, 0), (BBAR, 0))) -> Structured:
-    """sum_m c_m <m>: each coefficient structured, each group printed as ``label(m)``.
-
-    Used for Table EPR_2body, whose entries are sums over two-body averages <<m>> (the keys of
-    ``groups``, e.g. from :func:`kinetics_sym.derive.two_body.two_body_monomials`).
-    """
-    atoms, terms = [], []
-    for mono in sorted(groups, key=sp.default_sort_key):
-        sym = sp.Symbol(label(mono))
-        atoms.append((sym, mono))
-        terms.append(_mul([_structure_expr(sp.sympify(groups[mono]), splits), sym]))
-    return Structured(_add(terms), atoms=tuple(atoms))
+def structure_groups(rows, splits) -> Structured:
+    terms = [_mul([_structure_expr(sp.sympify(coeff), splits), sym]) for sym, _, coeff in rows]
+    return Structured(_add(terms), atoms=tuple((sym, mono) for sym, mono, _ in rows))
 
 
-def expanded(expr, order: str | None = None) -> Structured:
-    """The derived expression as it is (``--form expanded``), printed in SymPy's ``order``."""
-    return Structured(expr, order=order)
