@@ -113,6 +113,19 @@ def test_other_quantities_structured_exactly(quantity):
         _assert_structured_equal(form, derived)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("quantity,dims", [
+    ("mu_2_0_0", "general"), ("mu_4_0_0", "HS"), ("a3_hcs", "general"), ("a2_hcs", "HS"),
+    ("theta_hcs_sonine", "HD"), ("a02_hcs", "HS"), ("a11_hcs", "HD"), ("a00_1_hcs", "HS")])
+def test_remaining_quantities_structured_exactly(quantity, dims):
+    derived = derived_expression(quantity, dims)
+    form = structured_form(quantity, dims)
+    pairs = zip(form.value(), derived) if isinstance(derived, sp.MatrixBase) else \
+        [(form.value(), derived)]
+    for got, want in pairs:
+        assert_sym_equal(got, want)
+
+
 def test_epr_2body_rows_are_exact():
     from kinetics_sym.derive.two_body import epr_two_body_table
     from kinetics_sym.tables import structured_epr_row
