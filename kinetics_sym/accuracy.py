@@ -188,9 +188,11 @@ def accuracy_table(dims, alpha, beta, kappa, dsmc_sizes=(1000, 10000), reference
                  "note": "a20 = 0 by construction"})
     t0 = time.perf_counter()
     try:
-        th, t_so, n_so = time_call(lambda: evaluate("theta_hcs", d, approx="sonine", **params),
+        th, t_so, n_so = time_call(lambda: evaluate("theta_hcs", d, approx="sonine",
+                                                    errors="raise", **params),
                                    budget=time_budget)
-        a20, note = float(evaluate("a20_hcs", d, approx="sonine", **params)), ""
+        a20 = float(evaluate("a20_hcs", d, approx="sonine", errors="raise", **params))
+        note = ""
     except ValueError as exc:   # no Sonine fixed point here: report it, with the time it cost
         th, a20, t_so, n_so, note = math.nan, math.nan, time.perf_counter() - t0, 1, str(exc)
     rows.append({"method": "Sonine", "N": None, "theta_hcs": float(th), "theta_sem": math.nan,

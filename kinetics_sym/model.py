@@ -6,11 +6,13 @@ engine can use it.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Dims", "DIMS", "get_dims", "RANGES", "check_param", "check_params", "check_order"]
+__all__ = ["Dims", "DIMS", "get_dims", "RANGES", "check_param", "check_params", "check_order",
+           "KappaLimitWarning", "warn_kappa_limit"]
 
 
 @dataclass(frozen=True)
@@ -91,6 +93,33 @@ def check_param(name: str, value):
         bad = float(arr[~ok].flat[0]) if arr.ndim else float(arr)
         raise ValueError(f"{name}={bad!r} is out of range; allowed range: {text}")
     return float(arr) if arr.ndim == 0 else arr
+
+
+class KappaLimitWarning(UserWarning):
+    """kappa is above the solid-body limit :attr:`Dims.kappa_max` (evaluated all the same)."""
+
+
+def warn_kappa_limit(dims: str, kappa, stacklevel: int = 2) -> bool:
+    """One :class:`KappaLimitWarning` if some kappa exceeds ``get_dims(dims).kappa_max``.
+
+    kappa = 4I/(m sigma^2) cannot exceed 1 (disks) or 2/3 (spheres) for a solid body (all mass
+    on the surface); larger values are still evaluated (the formulas hold for any kappa > 0).
+    Returns True if it warned. Values that are not numbers are left to :func:`check_param`.
+    """
+    d = get_dims(dims)
+    try:
+        arr = np.asarray(kappa, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    over = arr > d.kappa_max
+    if not np.any(over):
+        return False
+    first = float(arr[over].flat[0]) if arr.ndim else float(arr)
+    count = "" if arr.ndim == 0 else f" ({int(np.count_nonzero(over))} of {arr.size} values)"
+    warnings.warn(f"kappa={first!r} is above the solid-body limit {d.kappa_max:.6g} for {d.name} "
+                  f"(mass on the surface){count}; evaluated anyway", KappaLimitWarning,
+                  stacklevel=stacklevel + 1)
+    return True
 
 
 def check_params(**params):

@@ -72,7 +72,6 @@ def test_moment_plain_and_json(capsys):
     (["moment", "2", "-2", "0", *BASE, "--theta", "1"], ["q", ">= 0"]),
     (["moment", "2", "0", "-1", *BASE, "--theta", "1"], ["r", ">= 0"]),
     (["moment", "3", "0", "0", *BASE, "--theta", "1"], ["p", "even"]),
-    (["moment", "8", "0", "0", *BASE, "--theta", "1"], ["p", "0, 2, 4, 6"]),
     (["moment", "2", "0", "0", *BASE, "--theta", "-1"], ["theta", "(0, inf)"]),
     (["moment", "2", "0", "0", *BASE], ["theta", "required"]),
     (["moment", "2", "0", "0", "--dims", "HQ", "--alpha", "1", "--beta", "1", "--kappa", "1",

@@ -13,6 +13,7 @@ import sympy as sp
 from thesis_ma_oracle import production_rates_thesis, theta_hcs_thesis
 
 from kinetics_sym import numeric
+from kinetics_sym.numeric import MissingValueWarning
 from kinetics_sym.symbols import X, alpha, beta, kappa, theta
 
 RNG = np.random.default_rng(20240613)
@@ -26,7 +27,11 @@ def test_fresh_interpreter_numeric_api_does_not_import_sympy():
     code = ("import sys, json, kinetics_sym, kinetics_sym.numeric as n;"
             "v = [n.theta_hcs('HS', alpha=0.8, beta=0.1, kappa=0.4),"
             " n.evaluate('xi_t', 'HD', alpha=0.8, beta=0.1, kappa=0.5, theta=1.2, X=0.1),"
-            " n.collisional_moment(4, 2, 2, 'HS', alpha=.8, beta=.1, kappa=.4, theta=1.3)];"
+            " n.collisional_moment(4, 2, 2, 'HS', alpha=.8, beta=.1, kappa=.4, theta=1.3),"
+            " n.evaluate('a20_hcs', 'HD', alpha=0.8, beta=0.1, kappa=0.5),"
+            " n.evaluate('a2_hcs', 'HS', alpha=0.8, variant='quadratic_a2'),"
+            " n.evaluate('gamma_w', 'HS', approx='sonine', alpha=0.8, beta=0.1, kappa=0.4),"
+            " n.evaluate('gamma_w', 'HD', alpha=0.8, beta=0.1, kappa=0.5, tail_model='loss_gain')];"
             "print(json.dumps(['sympy' in sys.modules, v]))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
@@ -100,8 +105,6 @@ def test_broadcasting_returns_floats_or_arrays():
      "p=-2"),
     (lambda: numeric.collisional_moment(3, 0, 0, "HD", alpha=1, beta=1, kappa=1, theta=1),
      "p=3.*even"),
-    (lambda: numeric.collisional_moment(8, 0, 0, "HS", alpha=1, beta=1, kappa=1, theta=1),
-     "outside the generated set"),
     (lambda: numeric.collisional_moment(0, 0, 3, "HS", alpha=1, beta=1, kappa=1, theta=1),
      "r=3"),
 ])
@@ -146,7 +149,10 @@ def test_theta_hcs_limits(dims):
     assert numeric.theta_hcs(dims, alpha=1.0, beta=1.0, kappa=1e-9) == 1.0
     assert numeric.theta_hcs(dims, alpha=0.7, beta=-1.0, kappa=k) == np.inf    # smooth
     with pytest.raises(ValueError, match="elastic smooth"):                    # no HCS at all
-        numeric.theta_hcs(dims, alpha=1.0, beta=-1.0, kappa=k)
+        numeric.theta_hcs(dims, alpha=1.0, beta=-1.0, kappa=k, errors="raise")
+    with pytest.warns(MissingValueWarning, match="1 of 3 points are NaN.*elastic smooth"):
+        th = numeric.theta_hcs(dims, alpha=[0.5, 1.0, 1.0], beta=[-1.0, -1.0, 1.0], kappa=k)
+    assert th[0] == np.inf and np.isnan(th[1]) and th[2] == 1.0
     near = numeric.theta_hcs(dims, alpha=0.7, beta=np.array([-1 + 1e-4, -1 + 1e-8]), kappa=k)
     assert near[1] > near[0] > 1e6                                               # -> inf
     assert numeric.theta_hcs(dims, alpha=1.0, beta=-1 + 1e-12, kappa=k) < 1e-9  # alpha=1 path
@@ -187,9 +193,8 @@ def test_generated_moment_set_matches_the_regeneration_manifest():
 
     for dims, module in (("HD", moments_ma_hd), ("HS", moments_ma_hs)):
         assert module.__all__ == [f"mu_{p}_{q}_{r}" for p, q, r in moment_orders(dims)]
-        for p, q, r in MOMENT_SKIP[dims] | {(8, 0, 0)}:
-            with pytest.raises(ValueError, match="outside the generated set"):
-                numeric.collisional_moment(p, q, r, dims, alpha=.5, beta=0, kappa=.4, theta=1)
+        for p, q, r in MOMENT_SKIP[dims] | {(8, 0, 0)}:   # derived on demand instead
+            assert not hasattr(module, f"mu_{p}_{q}_{r}")
     zero = numeric.collisional_moment(2, 2, 2, "HD", alpha=.5, beta=.2, kappa=.5, theta=1.1)
     assert zero == 0.0   # c.w = 0 for disks
     odd = numeric.collisional_moment(2, 2, 1, "HS", alpha=.5, beta=.2, kappa=.4, theta=1.1)

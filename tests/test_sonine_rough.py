@@ -110,7 +110,8 @@ def test_hcs_points_and_stability():
     with pytest.raises(ValueError, match="a00_1"):
         evaluate("a00_1_hcs", "HD", approx="sonine", alpha=0.9, beta=0.0, kappa=0.5)
     with pytest.raises(ValueError, match="beta"):
-        evaluate("a20_hcs", "HD", approx="sonine", alpha=0.9, beta=-1.0, kappa=0.5)
+        evaluate("a20_hcs", "HD", approx="sonine", alpha=0.9, beta=-1.0, kappa=0.5,
+                 errors="raise")
 
 
 def test_evolve_reaches_hcs_and_ma_matches_sonine_theta_equation():

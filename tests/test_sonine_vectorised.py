@@ -14,7 +14,7 @@ from scipy.optimize import brentq, fsolve
 
 from kinetics_sym.numeric import sonine as ns
 from kinetics_sym.numeric import sonine_root as nsr
-from kinetics_sym.numeric import evaluate
+from kinetics_sym.numeric import MissingValueWarning, evaluate
 
 KAPPA = {"HD": 0.5, "HS": 0.4}
 ALPHA = np.array([0.5, 0.7, 0.9, 0.95])
@@ -125,17 +125,37 @@ def test_broadcasting_shapes():
                                      ("alpha", {"alpha": [0.9, 1.5], "beta": 0.0, "kappa": 0.5}),
                                      ("beta", {"alpha": 0.9, "beta": [0.0, -1.0], "kappa": 0.5})])
 def test_bad_input_names_the_parameter(name, kw):
+    # out of range always raises; beta = -1 (no rough HCS) raises when strict
     for fn in (ns.theta_hcs, ns.a20_hcs):
         with pytest.raises(ValueError, match=name):
-            fn("HD", **kw)
+            fn("HD", errors="raise", **kw)
     with pytest.raises(ValueError, match=name):
         ns.hcs_state("HS", **{p: np.ravel(v)[-1] for p, v in kw.items()})
 
 
+def test_smooth_points_are_nan_with_one_counted_warning():
+    with pytest.warns(MissingValueWarning, match=r"a20_hcs: 2 of 3 points are NaN\. no rough "
+                      r"Sonine HCS for smooth particles.*2 points, first at alpha=0\.8") as rec:
+        a20 = ns.a20_hcs("HD", alpha=[0.9, 0.8, 0.7], beta=[0.0, -1.0, -1.0], kappa=0.5)
+    assert len([w for w in rec if issubclass(w.category, MissingValueWarning)]) == 1
+    assert np.isnan(a20[1:]).all()
+    assert a20[0] == _quiet(ns.a20_hcs, "HD", alpha=0.9, beta=0.0, kappa=0.5)
+
+
 def test_no_root_names_the_first_failing_point():
     # the linear scheme has no fixed point near theta_MA here (HD, kappa = 1/2)
-    with pytest.raises(ValueError, match=r"alpha=0\.32, beta=-0\.55, kappa=0\.5"):
-        ns.theta_hcs("HD", alpha=[0.9, 0.32, 0.31], beta=[0.0, -0.55, -0.55], kappa=0.5)
+    kw = {"alpha": [0.9, 0.32, 0.31], "beta": [0.0, -0.55, -0.55], "kappa": 0.5}
+    with pytest.raises(ValueError, match=r"fixed point.*alpha=0\.32, beta=-0\.55, kappa=0\.5"):
+        ns.theta_hcs("HD", errors="raise", **kw)
+    with pytest.warns(MissingValueWarning, match=r"2 of 3 points are NaN\. no Sonine HCS fixed "
+                      r"point.*first at alpha=0\.32, beta=-0\.55, kappa=0\.5") as rec:
+        th = _quiet(ns.theta_hcs, "HD", **kw)
+    assert np.isnan(th[1:]).all() and th[0] == _quiet(ns.theta_hcs, "HD", alpha=0.9, beta=0.0,
+                                                       kappa=0.5)
+    w = [w.message for w in rec if isinstance(w.message, MissingValueWarning)]
+    assert len(w) == 1 and w[0].count == 2 and w[0].size == 3
+    with pytest.raises(ValueError, match="fixed point"):   # scalar API: strict as before
+        ns.hcs_state("HD", alpha=0.32, beta=-0.55, kappa=0.5)
 
 
 def test_pidduck_is_exact():

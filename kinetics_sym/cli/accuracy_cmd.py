@@ -23,9 +23,15 @@ def register(subparsers) -> None:
     p.add_argument("--alpha", required=True, metavar="A")
     p.add_argument("--beta", required=True, metavar="B")
     p.add_argument("--kappa", required=True, metavar="K")
-    p.add_argument("--dsmc-sizes", default="1000,10000",
-                   help="comma-separated particle numbers of the DSMC runs (default 1000,10000)")
-    p.add_argument("--seed", default="1", help="DSMC seed (default 1)")
+    import inspect
+
+    from kinetics_sym.accuracy import accuracy_table
+
+    defaults = {k: v.default for k, v in inspect.signature(accuracy_table).parameters.items()}
+    p.add_argument("--dsmc-sizes", default=",".join(map(str, defaults["dsmc_sizes"])),
+                   help="comma-separated particle numbers of the DSMC runs "
+                        "(default: %(default)s)")
+    p.add_argument("--seed", default=str(defaults["seed"]), help="DSMC seed (default: %(default)s)")
     p.add_argument("--json", action="store_true", help="print JSON records")
     p.set_defaults(func=run)
 

@@ -1,6 +1,8 @@
 """``kinetics-sym eval QUANTITY --dims {HD,HS} --alpha A --beta B --kappa K [--theta T] [--X X]``.
 
 Optional quantity parameters: ``--variant`` (Sonine quantities), ``--tail-model`` (gamma_w).
+``--approx`` defaults to the quantity's only approximation (``ma`` if it has both). Strict: a
+point where the quantity does not exist (e.g. no Sonine fixed point) exits with status 2.
 
 Evaluates a named quantity of the numeric registry (:func:`kinetics_sym.numeric.evaluate`).
 """
@@ -21,18 +23,21 @@ def register(subparsers) -> None:
         description=f"Quantities: {', '.join(list_quantities())}.")
     p.add_argument("quantity", help="quantity name, e.g. theta_hcs, xi_t, zeta")
     p.add_argument("--dims", help="HD (disks) or HS (spheres)")
-    p.add_argument("--approx", default="ma", help="approximation (default: ma)")
+    p.add_argument("--approx", default=None,
+                   help="approximation: ma or sonine (default: the quantity's only one; ma if "
+                        "it has both)")
     for name in _PARAMS:
         p.add_argument(f"--{name}", metavar=name[0].upper() if name != "X" else "X")
     p.add_argument("--variant", help="linearisation variant (Sonine quantities only)")
     p.add_argument("--tail-model", dest="tail_model",
-                   help="gamma_w closure: loss (default) or loss_gain")
+                   help="gamma_w closure: loss or loss_gain (default: loss)")
     p.add_argument("--json", action="store_true", help="print a JSON record")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from kinetics_sym.numeric import evaluate
+    from kinetics_sym.numeric.registry import lookup
 
     params = {n: parse_float(n, getattr(args, n)) for n in _PARAMS}
     params = {k: v for k, v in params.items() if v is not None}
@@ -40,7 +45,9 @@ def run(args) -> int:
         params["variant"] = args.variant
     if getattr(args, "tail_model", None):
         params["tail_model"] = args.tail_model
-    value = evaluate(args.quantity, args.dims, approx=args.approx, **params)
-    emit(args.quantity, float(value), {"dims": args.dims, "approx": args.approx, **params},
+    approx = lookup(args.quantity, args.approx).approx
+    # a scalar through the CLI is strict: a point where the quantity does not exist exits 2
+    value = evaluate(args.quantity, args.dims, approx=approx, errors="raise", **params)
+    emit(args.quantity, float(value), {"dims": args.dims, "approx": approx, **params},
          args.json)
     return 0

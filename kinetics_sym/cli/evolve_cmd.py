@@ -1,7 +1,7 @@
 """``kinetics-sym evolve``: integrate the homogeneous ODEs in the collisional time s.
 
 ``kinetics-sym evolve --dims HD --alpha .9 --beta 0 --kappa .5 --theta0 1 [--a20 ..] [--a02 ..]
-[--a11 ..] [--a00_1 ..] --s-max 20 [--approx ma|sonine] [--variant nonlinear|linear]
+[--a11 ..] [--a00_1 ..] --s-max 20 [--approx ma|sonine] [--variant linear|nonlinear]
 [--points N] [--json]`` prints the time series of theta and the cumulants
 (:func:`kinetics_sym.numeric.sonine.evolve`).
 """
@@ -17,23 +17,31 @@ _CUMULANTS = ("a20", "a02", "a11", "a00_1")
 
 
 def register(subparsers) -> None:
+    import inspect
+
+    from kinetics_sym.numeric.sonine import ROUGH_VARIANTS, evolve
+
+    defaults = {k: v.default for k, v in inspect.signature(evolve).parameters.items()}
     p = subparsers.add_parser("evolve", help="integrate the MA / Sonine ODEs for theta and "
                                              "the cumulants in s")
     p.add_argument("--dims", required=True, help="HD (disks) or HS (spheres)")
     for name in ("alpha", "beta", "kappa", "theta0"):
         p.add_argument(f"--{name}", required=True)
     for name in _CUMULANTS:
-        p.add_argument(f"--{name}", help=f"initial {name} (default 0; sonine only)")
+        p.add_argument(f"--{name}", help=f"initial {name}, sonine only (0 when not given)")
     p.add_argument("--s-max", required=True, dest="s_max", help="final collisional time s")
-    p.add_argument("--approx", default="sonine", help="ma or sonine (default)")
-    p.add_argument("--variant", default=None, help="Sonine variant: nonlinear (default), linear")
-    p.add_argument("--points", default="101", help="number of output times (default 101)")
+    p.add_argument("--approx", default=defaults["approx"],
+                   help="ma or sonine (default: %(default)s)")
+    p.add_argument("--variant", default=defaults["variant"],
+                   help=f"Sonine variant: {', '.join(ROUGH_VARIANTS)} (default: %(default)s)")
+    p.add_argument("--points", default=str(defaults["n_points"]),
+                   help="number of output times (default: %(default)s)")
     p.add_argument("--json", action="store_true", help="print one JSON record")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from kinetics_sym.numeric.sonine import DEFAULT_ROUGH, cumulant_names, evolve
+    from kinetics_sym.numeric.sonine import cumulant_names, evolve
 
     names = cumulant_names(args.dims)
     cums = {}
@@ -50,7 +58,7 @@ def run(args) -> int:
     out = evolve(args.dims, alpha=parse_float("alpha", args.alpha),
                  beta=parse_float("beta", args.beta), kappa=parse_float("kappa", args.kappa),
                  theta0=parse_float("theta0", args.theta0), s_max=parse_float("s-max", args.s_max),
-                 approx=args.approx, variant=args.variant or DEFAULT_ROUGH, n_points=points,
+                 approx=args.approx, variant=args.variant, n_points=points,
                  **cums)
     if args.json:
         print(json.dumps({"dims": args.dims, "approx": args.approx,

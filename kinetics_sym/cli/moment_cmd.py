@@ -1,7 +1,8 @@
 """``kinetics-sym moment P Q R --dims {HD,HS} --alpha A --beta B --kappa K --theta T``.
 
 Reduced collisional moment mu_PQ^(R), Maxwellian approximation, zero mean spin
-(:func:`kinetics_sym.numeric.collisional_moment`).
+(:func:`kinetics_sym.numeric.collisional_moment`). Orders outside the generated set are derived
+by the SymPy engine on first use (a message on stderr gives the time; cached afterwards).
 """
 from __future__ import annotations
 
@@ -16,7 +17,9 @@ _PARAMS = ("alpha", "beta", "kappa", "theta")
 def register(subparsers) -> None:
     p = subparsers.add_parser("moment", help="collisional moment mu_pq^(r) (Maxwellian)")
     for name in ("P", "Q", "R"):
-        p.add_argument(name, help=f"order {name.lower()} (p, q in 0,2,4,6; r in 0,1,2)")
+        p.add_argument(name, help=f"order {name.lower()}: even integers >= 0 for p, q, "
+                                  "integers >= 0 for r (p, q <= 6, r <= 2: generated; other "
+                                  "orders are derived with SymPy on first use)")
     p.add_argument("--dims", help="HD (disks) or HS (spheres)")
     for name in _PARAMS:
         p.add_argument(f"--{name}", metavar=name[0].upper())

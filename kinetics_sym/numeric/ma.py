@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from kinetics_sym.model import check_param, get_dims
-from kinetics_sym.numeric.registry import finish, generated, register_quantity
+from kinetics_sym.numeric.registry import finish, generated, missing, register_quantity
 
-__all__ = ["h_theta", "theta_hcs", "xi_r", "xi_t", "zeta", "zeta_Omega"]
+__all__ = ["NO_HCS", "h_theta", "theta_hcs", "xi_r", "xi_t", "zeta", "zeta_Omega"]
 
 
 def _production(name: str, dims: str, **params):
@@ -57,19 +57,33 @@ def zeta(dims: str, *, alpha, beta, kappa, theta, X=0.0):
     return _production("zeta", dims, alpha=alpha, beta=beta, kappa=kappa, theta=theta, X=X)
 
 
-@register_quantity("h_theta", params=("alpha", "beta", "kappa"))
-def h_theta(dims: str, *, alpha, beta, kappa):
-    """h_theta of thesis Eq. (expr_theta_M); +inf at beta = -1 (alpha < 1), NaN at alpha=1=-beta.
+#: why theta_HCS (and everything at the HCS) does not exist at alpha = 1, beta = -1
+NO_HCS = ("no HCS (elastic smooth, alpha = 1 and beta = -1: nothing is dissipated and every "
+          "theta is stationary; allowed: alpha < 1 or beta > -1)")
 
-    Evaluated in the telescoped form written by the code generator (explicit factors
-    (1 - alpha) and (1 - beta), pole (1 + beta)^-2 never cancelled against large terms).
-    """
-    d = get_dims(dims)
-    a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
+
+def _h(d, a, b, k):
+    """h_theta from the generated code: +inf at beta = -1 (alpha < 1), NaN at alpha = 1 = -beta."""
     func = getattr(generated("production_ma"), f"h_theta_{d.name}")
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         h = np.asarray(func(alpha=a, beta=b, kappa=k), dtype=float)
-        h = np.where(np.asarray(b) == -1.0, np.where(np.asarray(a) < 1.0, np.inf, np.nan), h)
+        return np.where(np.asarray(b) == -1.0, np.where(np.asarray(a) < 1.0, np.inf, np.nan), h)
+
+
+@register_quantity("h_theta", params=("alpha", "beta", "kappa"))
+def h_theta(dims: str, *, alpha, beta, kappa):
+    """h_theta of thesis Eq. (expr_theta_M); +inf at beta = -1 (alpha < 1).
+
+    Evaluated in the telescoped form written by the code generator (explicit factors
+    (1 - alpha) and (1 - beta), pole (1 + beta)^-2 never cancelled against large terms).
+    At alpha = 1, beta = -1 it is 0/0: NaN, reported (:func:`~kinetics_sym.numeric.registry.
+    missing`).
+    """
+    d = get_dims(dims)
+    a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
+    h = _h(d, a, b, k)
+    missing((np.asarray(a) == 1.0) & (np.asarray(b) == -1.0) & np.isnan(h),
+            "h_theta is 0/0 (elastic smooth, alpha = 1 and beta = -1)", alpha=a, beta=b)
     return finish(h)
 
 
@@ -87,8 +101,9 @@ def theta_hcs(dims: str, *, alpha, beta, kappa):
       At exactly beta = -1 (smooth particles) collisions never touch the rotational energy,
       T_r stays constant while T_t decays, and no finite HCS ratio exists: **inf** is returned
       (for alpha < 1). For alpha = 1, beta = -1 (elastic smooth) nothing is dissipated and
-      every theta is stationary: there is no HCS, and a ValueError says so (the limit
-      beta -> -1 at alpha = 1 is 0, the limit alpha -> 1 at beta = -1 is inf).
+      every theta is stationary: there is no HCS. Those points are NaN with one counted
+      warning (``errors="nan"``, default) or a ValueError (``errors="raise"``); the limit
+      beta -> -1 at alpha = 1 is 0, the limit alpha -> 1 at beta = -1 is inf.
     * kappa -> 0: h ~ (beta^2 - alpha^2)/kappa diverges; float evaluation follows the limit
       (theta -> inf or -> 0) for any kappa representable above ~1e-300.
     * Pidduck (alpha = beta = 1): theta = 1 exactly (equipartition).
@@ -100,16 +115,13 @@ def theta_hcs(dims: str, *, alpha, beta, kappa):
     """
     d = get_dims(dims)
     r = d.d_t / d.d_r
-    a, b = np.broadcast_arrays(check_param("alpha", alpha), check_param("beta", beta))
-    if np.any((a == 1.0) & (b == -1.0)):
-        raise ValueError("alpha=1.0, beta=-1.0 (elastic smooth) has no HCS: every theta is "
-                         "stationary; allowed: alpha < 1 or beta > -1")
-    h = np.asarray(h_theta(dims, alpha=alpha, beta=beta, kappa=kappa), dtype=float)
+    a, b, k = (check_param(n, v) for n, v in (("alpha", alpha), ("beta", beta), ("kappa", kappa)))
+    none = missing((np.asarray(a) == 1.0) & (np.asarray(b) == -1.0), NO_HCS, alpha=a, beta=b)
+    h = _h(d, a, b, k)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         big = np.abs(h) > 1e100
         s = np.where(big, np.abs(h) * np.sqrt(1.0 + r / np.where(big, h, 1.0) ** 2),
                      np.sqrt(h * h + r))
         theta = np.where(h >= 0, s + h, r / (s - h))
         theta = np.where(np.isposinf(h), np.inf, np.where(np.isneginf(h), 0.0, theta))
-    return finish(theta)
-
+    return finish(np.where(none, np.nan, theta))

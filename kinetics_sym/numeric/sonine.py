@@ -33,7 +33,7 @@ from kinetics_sym.model import check_param, get_dims
 from kinetics_sym.numeric.ma import theta_hcs as theta_hcs_ma
 from kinetics_sym.numeric.ma import xi_r as xi_r_ma
 from kinetics_sym.numeric.ma import xi_t as xi_t_ma
-from kinetics_sym.numeric.registry import register_quantity
+from kinetics_sym.numeric.registry import finish, missing, register_quantity
 from kinetics_sym.numeric.sonine_root import linear_fixed_point, rhs_functions
 
 __all__ = [
@@ -47,8 +47,10 @@ __all__ = [
     "a3_hcs",
     "a11_hcs",
     "a20_hcs",
+    "broadcast_params",
     "cumulant_names",
     "evolve",
+    "fixed_points",
     "hcs_state",
     "rhs",
     "theta_hcs",
@@ -74,33 +76,39 @@ def _check(choice, allowed, name="variant"):
 
 
 # --------------------------------------------------------------------------- smooth
-def _smooth_scalar(dims, alpha, variant, which):
-    d = get_dims(dims).name
-    g = _gen()
-    if which == "a3":
-        if variant != "linear":
-            return 0.0
-        return float(getattr(g, f"a3_hcs_linear_{d}")(alpha))
-    if variant in ("linear", "linear_a2"):
-        return float(getattr(g, f"a2_hcs_{variant}_{d}")(alpha))
-    c0, c1, c2 = (float(getattr(g, f"a2_quad_c{i}_{d}")(alpha)) for i in range(3))
-    if c2 == 0.0:
-        return -c0 / c1 if c1 else 0.0
-    disc = c1 * c1 - 4 * c0 * c2
-    if disc < 0:
-        return float("nan")
-    # the root continuously connected to a2 = 0 at alpha = 1 (c0 -> 0), cancellation-free
-    return -2 * c0 / (c1 + np.copysign(np.sqrt(disc), c1))
+def _quadratic_root(c0, c1, c2):
+    """Root of c0 + c1 a + c2 a^2 = 0 continuously connected to a = 0 at c0 = 0, vectorised.
+
+    -2 c0 / (c1 + sign(c1) sqrt(c1^2 - 4 c0 c2)) (no cancellation); the linear root -c0/c1
+    where c2 = 0, 0 where c1 = c2 = 0, NaN where the discriminant is negative (no real root).
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = c1 * c1 - 4.0 * c0 * c2
+        root = -2.0 * c0 / (c1 + np.copysign(np.sqrt(np.maximum(disc, 0.0)), c1))
+        linear = np.where(c1 != 0.0, -c0 / np.where(c1 != 0.0, c1, 1.0), 0.0)
+        return np.where(c2 == 0.0, linear, np.where(disc < 0.0, np.nan, root))
 
 
 def _smooth(dims, alpha, variant, which):
+    """a2 or a3 of the smooth HCS: one vectorised call of the generated closed forms."""
     _check(variant, SMOOTH_VARIANTS)
+    d = get_dims(dims).name
     a = check_param("alpha", alpha)
-    out = np.vectorize(lambda x: _smooth_scalar(dims, x, variant, which), otypes=[float])(a)
-    return float(out) if np.ndim(out) == 0 else out
+    g = _gen()
+    if which == "a3":
+        out = (getattr(g, f"a3_hcs_linear_{d}")(a) if variant == "linear"
+               else np.zeros(np.shape(a)))
+    elif variant in ("linear", "linear_a2"):
+        out = getattr(g, f"a2_hcs_{variant}_{d}")(a)
+    else:
+        out = _quadratic_root(*(getattr(g, f"a2_quad_c{i}_{d}")(a) for i in range(3)))
+        missing(np.isnan(out), "no real root of the quadratic a2 equation (variant "
+                "quadratic_a2: negative discriminant)", alpha=a)
+    return finish(out)
 
 
-@register_quantity("a2_hcs", params=("alpha",), optional=("variant",), approx="sonine")
+@register_quantity("a2_hcs", params=("alpha",), optional=("variant",), approx="sonine",
+                   choices={"variant": SMOOTH_VARIANTS})
 def a2_hcs(dims: str, *, alpha, variant: str = "linear"):
     """Smooth (IHS) HCS fourth cumulant a2, Sonine approximation (d_t = 2 | 3 for HD | HS).
 
@@ -110,7 +118,8 @@ def a2_hcs(dims: str, *, alpha, variant: str = "linear"):
     return _smooth(dims, alpha, variant, "a2")
 
 
-@register_quantity("a3_hcs", params=("alpha",), optional=("variant",), approx="sonine")
+@register_quantity("a3_hcs", params=("alpha",), optional=("variant",), approx="sonine",
+                   choices={"variant": SMOOTH_VARIANTS})
 def a3_hcs(dims: str, *, alpha, variant: str = "linear"):
     """Smooth (IHS) HCS sixth cumulant a3 (variant "linear"; 0 in the a3 = 0 variants)."""
     return _smooth(dims, alpha, variant, "a3")
@@ -151,46 +160,65 @@ class SonineBreakdownWarning(UserWarning):
 BREAKDOWN_LIMIT = 1.0
 
 
-def _params(alpha, beta, kappa):
-    """Validated, broadcast 1-D (alpha, beta, kappa) and their common shape; beta = -1 raises."""
+#: why the rough Sonine HCS does not exist at a point
+SMOOTH = ("no rough Sonine HCS for smooth particles (beta = -1: theta -> inf; use a2_hcs, "
+          "a3_hcs)")
+NO_FIXED_POINT = ("no Sonine HCS fixed point (no root of the theta balance within "
+                  "theta_MA x [10^-1.5, 10^1.5])")
+NO_FIXED_POINT_NONLINEAR = "no Sonine HCS fixed point (nonlinear variant: fsolve did not converge)"
+
+
+def broadcast_params(alpha, beta, kappa):
+    """Validated, broadcast 1-D (alpha, beta, kappa) and their common shape."""
     arrs = np.broadcast_arrays(*(np.asarray(check_param(n, v), float) for n, v in
                                  (("alpha", alpha), ("beta", beta), ("kappa", kappa))))
-    if np.any(arrs[1] == -1.0):
-        raise ValueError("beta=-1.0 is not allowed for the rough HCS (smooth particles: "
-                         "theta -> inf); allowed range: (-1, 1]; use a2_hcs / a3_hcs")
     return tuple(x.ravel() for x in arrs), arrs[0].shape
 
 
-def _states(d, a, b, k, variant):
+def fixed_points(d, a, b, k, variant=DEFAULT_ROUGH):
     """HCS states x (P, 1 + n) = (theta, cumulants) and theta_MA (P,) for 1-D parameters.
 
     Linear variant: :func:`~kinetics_sym.numeric.sonine_root.linear_fixed_point`, vectorised.
     Nonlinear variant: ``fsolve`` per point from (theta_MA, 0, ...), then from the linear point.
+    Rows where no HCS exists (beta = -1, no fixed point) are NaN and reported through
+    :func:`~kinetics_sym.numeric.registry.missing` (ValueError outside a registered call).
     """
-    one = (lambda v: float(v[0])) if a.size == 1 else (lambda v: v)   # scalar fast path
-    th_ma = np.asarray(theta_hcs_ma(d, alpha=one(a), beta=one(b), kappa=one(k)),
-                       dtype=float).reshape(a.shape)
-    x = np.zeros((a.size, 1 + len(cumulant_names(d))))
-    x[:, 0] = 1.0
-    rough = ~((a == 1.0) & (b == 1.0))     # Pidduck: Maxwellian at equipartition, exactly
-    if rough.any():
-        theta, cums = linear_fixed_point(d, a[rough], b[rough], k[rough], th_ma[rough])
-        x[rough, 0], x[rough, 1:] = theta, cums
+    x = np.full((a.size, 1 + len(cumulant_names(d))), np.nan)
+    th_ma = np.full(a.shape, np.inf)   # theta_MA = inf for smooth particles (alpha < 1)
+    rough = b != -1.0
+    missing(~rough, SMOOTH, alpha=a, beta=b, kappa=k)
+    if rough.all():
+        one = (lambda v: float(v[0])) if a.size == 1 else (lambda v: v)   # scalar fast path
+        th_ma = np.asarray(theta_hcs_ma(d, alpha=one(a), beta=one(b), kappa=one(k)),
+                           dtype=float).reshape(a.shape)
+    elif rough.any():
+        th_ma[rough] = theta_hcs_ma(d, alpha=a[rough], beta=b[rough], kappa=k[rough])
+    pidduck = (a == 1.0) & (b == 1.0)    # Maxwellian at equipartition, exactly
+    x[pidduck, 0], x[pidduck, 1:] = 1.0, 0.0
+    solve = rough & ~pidduck
+    if solve.any():
+        theta, cums = linear_fixed_point(d, a[solve], b[solve], k[solve], th_ma[solve])
+        x[solve, 0], x[solve, 1:] = theta, cums
+        missing(solve & np.isnan(x[:, 0]), NO_FIXED_POINT, alpha=a, beta=b, kappa=k)
     if variant == "nonlinear":
         from scipy.optimize import fsolve
 
-        for i in np.nonzero(rough)[0]:
+        failed = np.zeros(a.shape, dtype=bool)
+        for i in np.nonzero(solve)[0]:
             def g(y, i=i):
                 return rhs(d, y, alpha=a[i], beta=b[i], kappa=k[i], variant=variant)
-            for start in (np.r_[th_ma[i], np.zeros(x.shape[1] - 1)], x[i].copy()):
+            starts = [np.r_[th_ma[i], np.zeros(x.shape[1] - 1)]]
+            if np.isfinite(x[i, 0]):
+                starts.append(x[i].copy())
+            for start in starts:
                 y, _, ier, _ = fsolve(g, start, xtol=1e-13, full_output=True)
                 if ier == 1 and y[0] > 0:
                     x[i] = y
                     break
             else:
-                raise ValueError(f"no Sonine HCS fixed point (nonlinear variant) for "
-                                 f"alpha={float(a[i])}, beta={float(b[i])}, "
-                                 f"kappa={float(k[i])}")
+                x[i] = np.nan
+                failed[i] = True
+        missing(failed, NO_FIXED_POINT_NONLINEAR, alpha=a, beta=b, kappa=k)
     return x, th_ma
 
 
@@ -221,15 +249,19 @@ def hcs_state(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH) ->
     "max_re_eig"}; the fixed point is linearly stable when max_re_eig < 0. Smooth particles
     (beta = -1) have no finite rough HCS: use :func:`a2_hcs`. For the fixed point alone (and
     arrays of parameters) use :func:`theta_hcs`, :func:`a20_hcs`, ...: they skip the Jacobian.
+    Strict: a ValueError names the point where no HCS exists (beta = -1, no fixed point).
     """
     _check(variant, ROUGH_VARIANTS)
     d = get_dims(dims).name
-    (a, b, k), shape = _params(alpha, beta, kappa)
+    (a, b, k), shape = broadcast_params(alpha, beta, kappa)
     if a.size != 1:
         raise ValueError(f"hcs_state takes scalar parameters, got shape {shape}; allowed: "
                          "floats (use theta_hcs, a20_hcs, ... for arrays)")
-    x, th_ma = _states(d, a, b, k, variant)
-    eig = np.linalg.eigvals(_jacobian(d, x[0], a[0], b[0], k[0], variant))
+    x, th_ma = fixed_points(d, a, b, k, variant)
+    if np.isfinite(x[0]).all():
+        eig = np.linalg.eigvals(_jacobian(d, x[0], a[0], b[0], k[0], variant))
+    else:   # no fixed point, inside a registered call with errors="nan" (reported there)
+        eig = np.full(x.shape[1], np.nan)
     out = {"theta": float(x[0, 0]), **{n: float(v) for n, v in zip(cumulant_names(d), x[0, 1:])},
            "theta_ma": float(th_ma[0]), "eigenvalues": eig, "max_re_eig": float(np.max(eig.real))}
     _warn_breakdown(d, x, a, b, k, stacklevel=2)
@@ -242,15 +274,15 @@ def _rough(dims, name, alpha, beta, kappa, variant=DEFAULT_ROUGH):
         raise ValueError(f"a00_1_hcs is not allowed for dims={dims!r} (c.w = 0 for disks); "
                          "allowed values: HS")
     _check(variant, ROUGH_VARIANTS)
-    (a, b, k), shape = _params(alpha, beta, kappa)
-    x, _ = _states(d, a, b, k, variant)
-    _warn_breakdown(d, x, a, b, k, stacklevel=3)
+    (a, b, k), shape = broadcast_params(alpha, beta, kappa)
+    x, _ = fixed_points(d, a, b, k, variant)
+    _warn_breakdown(d, x, a, b, k, stacklevel=5)   # the caller of evaluate / the quantity
     out = x[:, (("theta",) + cumulant_names(d)).index(name)].reshape(shape)
     return float(out) if out.ndim == 0 else out
 
 
 @register_quantity("theta_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine")
+                   approx="sonine", choices={"variant": ROUGH_VARIANTS})
 def theta_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS temperature ratio theta with Sonine-corrected rates (truncation a20, a02, a11
     [, a00_1]; Article 5)."""
@@ -258,28 +290,28 @@ def theta_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
 
 
 @register_quantity("a20_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine", tags=("cumulant",))
+                   approx="sonine", choices={"variant": ROUGH_VARIANTS}, tags=("cumulant",))
 def a20_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS translational fourth cumulant a20 (Sonine approximation, Article 5)."""
     return _rough(dims, "a20", alpha, beta, kappa, variant)
 
 
 @register_quantity("a02_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine", tags=("cumulant",))
+                   approx="sonine", choices={"variant": ROUGH_VARIANTS}, tags=("cumulant",))
 def a02_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS rotational fourth cumulant a02 (Sonine approximation, Article 5)."""
     return _rough(dims, "a02", alpha, beta, kappa, variant)
 
 
 @register_quantity("a11_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine", tags=("cumulant",))
+                   approx="sonine", choices={"variant": ROUGH_VARIANTS}, tags=("cumulant",))
 def a11_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS translational-rotational energy correlation a11 (Sonine approximation)."""
     return _rough(dims, "a11", alpha, beta, kappa, variant)
 
 
 @register_quantity("a00_1_hcs", params=("alpha", "beta", "kappa"), optional=("variant",),
-                   approx="sonine")
+                   approx="sonine", choices={"variant": ROUGH_VARIANTS}, dims=("HS",))
 def a00_1_hcs(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH):
     """HCS c.w orientational cumulant a00^(1), spheres only (ValueError for HD)."""
     return _rough(dims, "a00_1", alpha, beta, kappa, variant)

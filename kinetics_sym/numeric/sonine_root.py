@@ -151,8 +151,8 @@ def balance(coef, u, theta_ma):
 def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
     """HCS (theta, a) of the linear scheme for 1-D parameter arrays of length P.
 
-    Returns theta (P,) and the cumulants a (P, n) in :func:`rhs_functions` order. Raises
-    ValueError naming the first point where no root is found. Pidduck points (alpha = beta = 1)
+    Returns theta (P,) and the cumulants a (P, n) in :func:`rhs_functions` order, NaN at the
+    points where no root is found (the caller reports them). Pidduck points (alpha = beta = 1)
     are not special-cased here.
     """
     alpha, beta, kappa, theta_ma = (np.asarray(x, dtype=float).ravel()
@@ -192,11 +192,8 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
     ur[p, i] = u
     best = np.argmin(dist, axis=1)
     rows = np.arange(dist.shape[0])
-    missing = np.nonzero(~np.isfinite(dist[rows, best]))[0]
-    if missing.size:
-        j = missing[0]
-        raise ValueError(f"no Sonine HCS theta found near theta_MA={theta_ma[j]:.6g} for "
-                         f"alpha={float(alpha[j])}, beta={float(beta[j])}, "
-                         f"kappa={float(kappa[j])}")
-    u = ur[rows, best][:, None]
-    return theta_ma * u[:, 0], _balance(_system(coef, u), u, tm, False)[1][:, 0, :]
+    found = np.isfinite(dist[rows, best])
+    u = np.where(found, ur[rows, best], 1.0)[:, None]
+    cums = _balance(_system(coef, u), u, tm, False)[1][:, 0, :]
+    cums[~found] = np.nan
+    return np.where(found, theta_ma * u[:, 0], np.nan), cums

@@ -32,7 +32,6 @@ like theta_HCS.
 """
 from __future__ import annotations
 
-import functools
 import math
 import re
 import warnings
@@ -42,8 +41,8 @@ import numpy as np
 from kinetics_sym.model import check_param, get_dims
 from kinetics_sym.numeric import sonine
 from kinetics_sym.numeric.ma import theta_hcs, xi_r, xi_t
-from kinetics_sym.numeric.registry import (QUANTITIES, finish, generated, register_hook,
-                                           register_quantity)
+from kinetics_sym.numeric.registry import (QUANTITIES, MissingValueWarning, finish, generated,
+                                           isolated, missing, register_hook, register_quantity)
 from kinetics_sym.numeric.tails_gain import solve_gain_balance
 
 __all__ = [
@@ -65,7 +64,7 @@ TAIL_MODELS = ("loss", "loss_gain")
 _CUMULANT = re.compile(r"a(\d)(\d)(?:_hcs)?")
 
 
-class DivergentCumulantWarning(UserWarning):
+class DivergentCumulantWarning(MissingValueWarning):
     """A requested cumulant is infinite at these parameters because of an algebraic tail."""
 
 
@@ -90,30 +89,35 @@ def hcs_moments(dims: str, approx: str = "ma", *, alpha, beta, kappa):
         xr = np.asarray(xi_r(dims, alpha=a, beta=b, kappa=k, theta=th_safe), dtype=float)
         smooth = np.asarray(b) == -1.0
         xr = np.where(smooth, 0.0, xr)   # rotations frozen for smooth particles
-        return d.d_t * K * xt / 2, d.d_r * K * xr / 2
+        none = np.isnan(th)              # no HCS (reported by theta_hcs)
+        return (finish(np.where(none, np.nan, d.d_t * K * xt / 2)),
+                finish(np.where(none, np.nan, d.d_r * K * xr / 2)))
     if approx == "sonine":
-        m20 = np.vectorize(lambda x, y, z: _mu20_sonine_scalar(d.name, float(x), float(y),
-                                                               float(z)),
-                           otypes=[float])(*np.broadcast_arrays(a, b, k))
-        m20 = float(m20) if np.ndim(m20) == 0 else m20
-        m02 = np.where(np.asarray(b) == -1.0, 0.0, d.d_r * np.asarray(m20) / d.d_t)
-        return m20, finish(m02)   # Sonine HCS: mu02/d_r = mu20/d_t; smooth: rotations frozen
+        m20 = np.asarray(_mu20_sonine(d, a, b, k), dtype=float)
+        m02 = np.where(np.asarray(b) == -1.0, 0.0, d.d_r * m20 / d.d_t)
+        return finish(m20), finish(m02)   # Sonine HCS: mu02/d_r = mu20/d_t; smooth: frozen
     raise ValueError(f"approx={approx!r} is not allowed; allowed values: ma, sonine")
 
 
-@functools.lru_cache(maxsize=4096)
-def _mu20_sonine_scalar(dims: str, alpha: float, beta: float, kappa: float) -> float:
-    """Sonine-linearised mu20 at the Sonine HCS state of :mod:`kinetics_sym.numeric.sonine`.
+def _mu20_sonine(d, alpha, beta, kappa):
+    """Sonine-linearised mu20 at the Sonine HCS states of :mod:`kinetics_sym.numeric.sonine`.
 
-    Smooth particles (beta = -1) have no rough Sonine HCS: the MA (IHS) mu20 is returned, so that
-    gamma_c is the IHS value there as in the MA; Pidduck gives 0.
+    Smooth particles (beta = -1) have no rough Sonine HCS: the MA (IHS) mu20 is used there, so
+    that gamma_c is the IHS value as in the MA; Pidduck gives 0. Where the Sonine HCS has no
+    fixed point the result is NaN (reported by :func:`kinetics_sym.numeric.sonine.fixed_points`).
     """
-    if beta == -1.0 or (alpha == 1.0 and beta == 1.0):
-        return float(hcs_moments(dims, "ma", alpha=alpha, beta=beta, kappa=kappa)[0])
-    st = sonine.hcs_state(dims, alpha=alpha, beta=beta, kappa=kappa)
-    names = sonine.cumulant_names(dims)
-    func = getattr(generated("tails"), f"mu20_sonine_{dims}")
-    return float(func(alpha, beta, kappa, st["theta"], *(st[n] for n in names)))
+    (a, b, k), shape = sonine.broadcast_params(alpha, beta, kappa)
+    out = np.empty(a.shape)
+    ma = (b == -1.0) | ((a == 1.0) & (b == 1.0))
+    if ma.any():
+        out[ma] = hcs_moments(d.name, "ma", alpha=a[ma], beta=b[ma], kappa=k[ma])[0]
+    rough = ~ma
+    if rough.any():
+        x, _ = sonine.fixed_points(d.name, a[rough], b[rough], k[rough])
+        func = getattr(generated("tails"), f"mu20_sonine_{d.name}")
+        with np.errstate(invalid="ignore"):
+            out[rough] = func(a[rough], b[rough], k[rough], *x.T)
+    return out.reshape(shape)
 
 
 def _check_tail_model(name: str, tail_model: str) -> None:
@@ -136,7 +140,7 @@ def _gamma_w_gain(dims: str, approx: str, alpha, beta, kappa):
     R, eps, m02 = np.broadcast_arrays(np.asarray(R, dtype=float), np.asarray(eps, dtype=float),
                                       np.asarray(m02, dtype=float))
     finite = (m02 > 0) & np.isfinite(R) & (eps > 0)   # else frozen rotations or no dissipation
-    out = np.full(R.shape, np.inf)
+    out = np.where(np.isnan(m02) | np.isnan(R), np.nan, np.inf)   # NaN: no HCS (reported)
     if finite.any():
         out[finite] = solve_gain_balance(d.name, R[finite], eps[finite], limit)
     return finish(out)
@@ -155,14 +159,14 @@ def _gamma(name: str, dims: str, approx: str, alpha, beta, kappa, tail_model: st
         value = np.asarray(func(mu20=np.where(m20 > 0, m20, 1.0), mu02=np.where(m02 > 0, m02, 1.0)),
                            dtype=float)
         value = np.where(needs, value, np.inf)
-    return finish(value)
+    return finish(np.where(np.isnan(m20) | np.isnan(m02), np.nan, value))   # no HCS (reported)
 
 
 def _register(name: str, approx: str, text: str):
     optional = ("tail_model",) if name == "gamma_w" else ()
 
     @register_quantity(name, params=("alpha", "beta", "kappa"), optional=optional, approx=approx,
-                       summary=text)
+                       summary=text, choices={"tail_model": TAIL_MODELS} if optional else None)
     def _func(dims, *, alpha, beta, kappa, tail_model="loss"):
         return _gamma(name, dims, approx, alpha, beta, kappa, tail_model)
     _func.__name__ = f"{name}_{approx}"
@@ -218,18 +222,30 @@ def gamma_cw(dims: str, approx: str = "ma", *, alpha, beta, kappa):
     return _gamma("gamma_cw", dims, approx, alpha, beta, kappa)
 
 
-def _scalar_gammas(dims, approx, alpha, beta, kappa, tail_model="loss"):
+def _gammas(dims, approx, alpha, beta, kappa, tail_model="loss"):
+    """(gamma_w, gamma_cw) arrays; Sonine exponents fall back to MA where no Sonine HCS exists."""
     _check_tail_model("gamma_w", tail_model)
     if approx not in ("ma", "sonine") or ("theta_hcs", approx) not in QUANTITIES:
         approx = "ma"
-    try:
-        gw = float(_gamma("gamma_w", dims, approx, alpha, beta, kappa, tail_model))
-        gcw = float(_gamma("gamma_cw", dims, approx, alpha, beta, kappa))
-    except ValueError:   # no Sonine HCS state at these parameters: MA exponents
-        if approx == "ma":
-            raise
-        return _scalar_gammas(dims, "ma", alpha, beta, kappa, tail_model)
-    return gw, gcw
+    if approx == "sonine":
+        with isolated():   # failures fall back to the MA exponents below, unreported
+            gw = np.asarray(_gamma("gamma_w", dims, approx, alpha, beta, kappa, tail_model))
+            gcw = np.asarray(_gamma("gamma_cw", dims, approx, alpha, beta, kappa))
+        bad = np.isnan(gw) | np.isnan(gcw)
+        if not bad.any():
+            return gw, gcw
+        a, b, k = (np.broadcast_to(np.asarray(v, dtype=float), bad.shape)[bad]
+                   for v in (alpha, beta, kappa))
+        gw, gcw = gw.copy(), gcw.copy()
+        gw[bad], gcw[bad] = _gammas(dims, "ma", a, b, k, tail_model)
+        return gw, gcw
+    return (np.asarray(_gamma("gamma_w", dims, "ma", alpha, beta, kappa, tail_model)),
+            np.asarray(_gamma("gamma_cw", dims, "ma", alpha, beta, kappa)))
+
+
+def _scalar_gammas(dims, approx, alpha, beta, kappa, tail_model="loss"):
+    gw, gcw = _gammas(dims, approx, alpha, beta, kappa, tail_model)
+    return float(gw), float(gcw)
 
 
 def first_divergent_orders(dims: str, approx: str = "ma", *, alpha, beta, kappa,
@@ -270,12 +286,21 @@ def divergent_cumulants(dims: str, alpha, beta, kappa, approx: str = "ma",
             if p + q >= 2 and _diverges(p, q, gw, gcw)]
 
 
+def _divergent(p: int, q: int, gw, gcw):
+    """Masks (through <w^2q>, through <(c^2 w^2)^p>) of the points where a_pq diverges."""
+    with np.errstate(invalid="ignore"):
+        w = (q > 0) & (2 * q >= np.asarray(gw) - 1)
+        cw = (p == q) & (p > 0) & (p >= np.asarray(gcw) - 1) & ~w
+    return w, cw
+
+
 def warn_if_divergent(name: str, dims: str, approx: str = "ma", **params) -> bool:
     """Warn (:class:`DivergentCumulantWarning`) if cumulant ``name`` diverges; return True if so.
 
     ``name`` is ``a<p><q>`` or ``a<p><q>_hcs`` (e.g. ``a02_hcs``); other names (``a00_1_hcs``,
     ``a2_hcs``, non-cumulants) and calls without alpha, beta, kappa return False silently.
-    Meant to be called by every numeric evaluator of a cumulant (``evaluate`` does it).
+    Arrays: one warning counting the divergent points. (The registry does not call this: its
+    hook, registered below for quantities tagged ``"cumulant"``, sets those points to NaN.)
 
     ``approx`` is the approximation of the requested cumulant; the exponents used for the check
     are the MA ones unless ``tails_approx="sonine"`` is passed: they are cheap, and the Sonine
@@ -290,30 +315,48 @@ def warn_if_divergent(name: str, dims: str, approx: str = "ma", **params) -> boo
     if m is None or any(params.get(k) is None for k in ("alpha", "beta", "kappa")):
         return False
     p, q = int(m.group(1)), int(m.group(2))
-    a, b, k = (np.asarray(params[n], dtype=float) for n in ("alpha", "beta", "kappa"))
-    if a.ndim or b.ndim or k.ndim:   # arrays: warn if any point diverges
-        pts = np.broadcast_arrays(a, b, k)
-        reasons = [r for x, y, z in zip(*(np.ravel(t) for t in pts))
-                   if (r := _diverges(p, q, *_scalar_gammas(dims, tails_approx, x, y, z,
-                                                            tail_model)))]
-        reason = reasons[0] if reasons else None
-    else:
-        reason = _diverges(p, q, *_scalar_gammas(dims, tails_approx, float(a), float(b),
-                                                 float(k), tail_model))
-    if reason is None:
+    a, b, k = np.broadcast_arrays(*(np.asarray(params[n], dtype=float)
+                                    for n in ("alpha", "beta", "kappa")))
+    gw, gcw = (np.broadcast_to(g, a.shape) for g in _gammas(dims, tails_approx, a, b, k,
+                                                             tail_model))
+    w, cw = _divergent(p, q, gw, gcw)
+    bad = np.flatnonzero(w | cw)
+    if not bad.size:
         return False
-    warnings.warn(f"{name} diverges for {dims} at alpha={params['alpha']}, "
-                  f"beta={params['beta']}, kappa={params['kappa']}: {reason} "
-                  "(algebraic high-velocity tail, " + ("loss-term dominance estimate)"
-                                                       if tail_model == "loss" else
-                                                       "gain-corrected gamma_w)"),
-                  DivergentCumulantWarning, stacklevel=3)
+    i = bad[0]
+    reason = _diverges(p, q, float(gw.flat[i]), float(gcw.flat[i]))
+    count = "" if a.ndim == 0 else f" ({bad.size} of {a.size} points; first"
+    where = f"alpha={float(a.flat[i])}, beta={float(b.flat[i])}, kappa={float(k.flat[i])}"
+    warnings.warn(f"{name} diverges for {dims}{count} at {where}{')' if count else ''}: "
+                  f"{reason} (algebraic high-velocity tail, " +
+                  ("loss-term dominance estimate)" if tail_model == "loss" else
+                   "gain-corrected gamma_w)"), DivergentCumulantWarning, stacklevel=2)
     return True
 
 
-def _divergence_hook(entry, dims, params):
-    """Registry hook for every quantity tagged ``"cumulant"``: :func:`warn_if_divergent`."""
-    warn_if_divergent(entry.name, dims, approx=entry.approx, **params)
+def _divergence_hook(entry, dims, params, value):
+    """Registry hook for quantities tagged ``"cumulant"`` (``a<p><q>[_hcs]``): NaN, reported,
+    where the cumulant diverges (MA loss-term exponents, as :func:`warn_if_divergent`)."""
+    m = _CUMULANT.fullmatch(entry.name)
+    if m is None:
+        return value
+    p, q = int(m.group(1)), int(m.group(2))
+    val = np.asarray(value, dtype=float)
+    a, b, k, val = np.broadcast_arrays(*(np.asarray(params[n], dtype=float)
+                                         for n in ("alpha", "beta", "kappa")), val)
+    fin = np.isfinite(val)
+    gw, gcw = np.full(val.shape, np.inf), np.full(val.shape, np.inf)
+    if fin.any():
+        gw[fin], gcw[fin] = _gammas(dims, "ma", a[fin], b[fin], k[fin])
+    w, cw = _divergent(p, q, gw, gcw)
+    tail = "algebraic high-velocity tail, MA loss-term dominance estimate"
+    missing(w, f"{entry.name} diverges: <w^{2 * q}> is infinite where 2q = {2 * q} >= "
+               f"gamma_w - 1 ({tail})", category=DivergentCumulantWarning,
+            alpha=a, beta=b, kappa=k)
+    missing(cw, f"{entry.name} diverges: <(c^2 w^2)^{p}> is infinite where j = {p} >= "
+                f"gamma_cw - 1 ({tail})", category=DivergentCumulantWarning,
+            alpha=a, beta=b, kappa=k)
+    return finish(np.where(w | cw, np.nan, val))
 
 
 register_hook("cumulant", _divergence_hook)

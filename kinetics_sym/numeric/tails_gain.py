@@ -20,11 +20,13 @@ monotonically to it; a bisection step is taken whenever a Newton step leaves the
 The HS averages are Gauss-Legendre sums on panels graded geometrically towards x = 1 (scale
 1/(1 + p z), the boundary layer of r^p) and towards x = 0 (scale lambda); against mpmath they
 agree to < 1e-12 (relative) for 1e-8 <= lambda < 1 and 0 <= p <= 1e11 (tests/test_tails_gain.py).
-NumPy only.
+NumPy only (and the registry's :func:`~kinetics_sym.numeric.registry.missing`).
 """
 from __future__ import annotations
 
 import numpy as np
+
+from kinetics_sym.numeric.registry import missing
 
 __all__ = ["DELTA_MIN", "QUASI_SMOOTH_Z", "solve_gain_balance", "spin_averages"]
 
@@ -111,21 +113,18 @@ def solve_gain_balance(dims: str, R, eps, limit: float, max_iter: int = 200):
     gamma : ndarray
         The non-trivial root (thesis Article 5 tails, gain-corrected).
 
-    Raises
-    ------
-    ValueError
-        Where delta <= DELTA_MIN away from the quasi-smooth limit (no root above 1).
+    Where delta <= DELTA_MIN away from the quasi-smooth limit there is no root above 1: NaN,
+    reported through :func:`kinetics_sym.numeric.registry.missing` (a ValueError outside a
+    registered call or with ``errors="raise"``).
     """
     R, eps = np.broadcast_arrays(np.asarray(R, dtype=float), np.asarray(eps, dtype=float))
     lam1 = spin_averages(dims, np.zeros_like(eps), eps)[2]
     delta = R * lam1 - 1.0
     quasi_smooth = (delta <= DELTA_MIN) & (eps * (2.0 - eps) < QUASI_SMOOTH_Z)
-    if np.any((delta <= DELTA_MIN) & ~quasi_smooth):
-        i = np.flatnonzero((delta <= DELTA_MIN) & ~quasi_smooth)[0]
-        raise ValueError(f"the gain-corrected balance has no root above gamma = 1 at R = "
-                         f"{R.flat[i]:.6g}, lambda = {1 - eps.flat[i]:.6g} (R E[-ln r] - 1 = "
-                         f"{delta.flat[i]:.3g}); use tail_model='loss'")
-    ok = ~quasi_smooth
+    none = missing((delta <= DELTA_MIN) & ~quasi_smooth,
+                   f"the gain-corrected balance has no root above gamma = 1 (R E[-ln r] - 1 <= "
+                   f"{DELTA_MIN:g}; use tail_model='loss')", R=R, lam=1.0 - eps)
+    ok = ~quasi_smooth & ~none
     lo, hi = np.zeros_like(R), R.copy()
     p = R.copy()
     active = ok.copy()
@@ -149,4 +148,4 @@ def solve_gain_balance(dims: str, R, eps, limit: float, max_iter: int = 200):
         done = (np.abs(new - pa) <= 4e-15 * np.maximum(new, 1.0)) | (h_a - l_a <= 4e-15 * h_a)
         p.flat[idx] = new
         active.flat[idx[done]] = False
-    return np.where(quasi_smooth, limit, 1.0 + p)
+    return np.where(quasi_smooth, limit, np.where(none, np.nan, 1.0 + p))
