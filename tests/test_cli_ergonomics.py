@@ -146,3 +146,5 @@ def test_moment_outside_the_generated_set_is_derived(caplog):
         n = len(caplog.records)
         again = collisional_moment(8, 0, 0, "HD", **kw)
     assert first == again == float(proc.stdout) and len(caplog.records) == n <= 1
+    # odd r outside the generated set: derived, and zero (c.w is a pseudoscalar)
+    assert collisional_moment(0, 0, 3, "HS", alpha=0.8, beta=0.2, kappa=0.4, theta=1.3) == 0.0

@@ -105,8 +105,8 @@ def test_broadcasting_returns_floats_or_arrays():
      "p=-2"),
     (lambda: numeric.collisional_moment(3, 0, 0, "HD", alpha=1, beta=1, kappa=1, theta=1),
      "p=3.*even"),
-    (lambda: numeric.collisional_moment(0, 0, 3, "HS", alpha=1, beta=1, kappa=1, theta=1),
-     "r=3"),
+    (lambda: numeric.collisional_moment(0, 0, -3, "HS", alpha=1, beta=1, kappa=1, theta=1),
+     "r=-3"),
 ])
 def test_validation_errors_name_the_parameter(call, match):
     with pytest.raises(ValueError, match=match):
@@ -189,7 +189,7 @@ def test_moments_match_derivation(dims, orders):
 
 def test_generated_moment_set_matches_the_regeneration_manifest():
     from kinetics_sym.generated import moments_ma_hd, moments_ma_hs
-    from kinetics_sym.regenerate import MOMENT_SKIP, moment_orders
+    from kinetics_sym.pipeline.moments import MOMENT_SKIP, moment_orders
 
     for dims, module in (("HD", moments_ma_hd), ("HS", moments_ma_hs)):
         assert module.__all__ == [f"mu_{p}_{q}_{r}" for p, q, r in moment_orders(dims)]
