@@ -30,7 +30,8 @@ from kinetics_sym.numeric import sonine  # noqa: F401  (registers the Sonine qua
 from kinetics_sym.numeric import tails  # noqa: F401  (gamma_c, gamma_w, gamma_cw; divergence hook)
 
 __all__ = [
-    "MissingValueWarning", "Quantity", "QUANTITIES", "register_quantity", "register_hook", "list_quantities", "evaluate",
+    "MissingValueWarning", "Quantity", "QUANTITIES", "register_quantity", "register_hook",
+    "list_quantities", "evaluate",
     "theta_hcs", "h_theta", "zeta_Omega", "xi_t", "xi_r", "zeta", "collisional_moment",
     "MOMENT_ORDERS",
 ]

@@ -30,8 +30,8 @@ def _production(name: str, dims: str, **params):
 def zeta_Omega(dims: str, *, alpha, beta, kappa):
     """Reduced mean-spin production rate zeta_Omega* (thesis Table energy_production_rates, MA).
 
-    >>> zeta_Omega("HS", alpha=0.5, beta=1.0, kappa=1.0)   # 2/d_t (1+beta)/(1+kappa)
-    0.6666666666666666
+    >>> zeta_Omega("HD", alpha=0.5, beta=1.0, kappa=1.0)   # 2/d_t (1+beta)/(1+kappa)
+    1.0
     """
     return _production("zeta_Omega", dims, alpha=alpha, beta=beta, kappa=kappa)
 

@@ -10,11 +10,13 @@ of the generated ODEs are affine in the cumulants, so a(theta) is one small line
 is the root of d ln theta/ds = 0 (xi_t* = xi_r* with Sonine-corrected rates) closest to the
 Maxwellian-approximation theta. :mod:`kinetics_sym.numeric.sonine_root` does this vectorised
 over parameter arrays, from one call of each generated right-hand side per call (a few ms per
-scalar call, ~0.2 ms per point in arrays; docs/benchmarks.md). The ``"nonlinear"`` variant solves the full system per point with
-``scipy.optimize.fsolve`` from the Maxwellian point (theta_MA, 0, ...), falling back to the
-linear fixed point as the start. The homogeneous linear stability (:func:`hcs_state` only) is the
-spectrum of the Jacobian of the full ODE system at the fixed point (central differences of the
-generated right-hand sides, step 1e-6 relative).
+scalar call, ~0.2 ms per point in arrays; docs/benchmarks.md). The ``"nonlinear"`` variant
+solves the full system per point with ``scipy.optimize.fsolve`` from the Maxwellian point
+(theta_MA, 0, ...), falling back to the linear fixed point as the start. Points without a rough
+HCS (beta = -1, no fixed point) are NaN with one counted warning per call, or a ValueError with
+``errors="raise"`` (:mod:`kinetics_sym.numeric.registry`). The homogeneous linear stability
+(:func:`hcs_state` only) is the spectrum of the Jacobian of the full ODE system at the fixed
+point (central differences of the generated right-hand sides, step 1e-6 relative).
 
 >>> round(a2_hcs("HS", alpha=1.0), 12)
 0.0

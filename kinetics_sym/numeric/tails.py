@@ -42,7 +42,8 @@ from kinetics_sym.model import check_param, get_dims
 from kinetics_sym.numeric import sonine
 from kinetics_sym.numeric.ma import theta_hcs, xi_r, xi_t
 from kinetics_sym.numeric.registry import (QUANTITIES, MissingValueWarning, finish, generated,
-                                           isolated, missing, register_hook, register_quantity)
+                                           isolated, lookup, missing, register_hook,
+                                           register_quantity)
 from kinetics_sym.numeric.tails_gain import solve_gain_balance
 
 __all__ = [
@@ -181,16 +182,19 @@ for _name in TAIL_NAMES:
         _register(_name, _approx, f"{_TEXT[_name]} ({_approx.upper()} HCS rates)")
 
 
-def gamma_c(dims: str, approx: str = "ma", *, alpha, beta, kappa):
-    """gamma_c at the HCS (see module docstring).
+def gamma_c(dims: str, approx: str = "ma", *, alpha, beta, kappa, errors=None):
+    """gamma_c at the HCS (see module docstring); the registered quantity (``errors`` as in
+    :func:`kinetics_sym.numeric.evaluate`).
 
     >>> round(gamma_c("HD", alpha=0.9, beta=0.0, kappa=0.5), 4)
     7.6792
     """
-    return _gamma("gamma_c", dims, approx, alpha, beta, kappa)
+    return lookup("gamma_c", approx).func(dims, alpha=alpha, beta=beta, kappa=kappa,
+                                          errors=errors)
 
 
-def gamma_w(dims: str, approx: str = "ma", *, alpha, beta, kappa, tail_model: str = "loss"):
+def gamma_w(dims: str, approx: str = "ma", *, alpha, beta, kappa, tail_model: str = "loss",
+            errors=None):
     """gamma_w at the HCS: radial density of |w| ~ w^-gamma_w (thesis Article 5, tails).
 
     Parameters
@@ -203,23 +207,28 @@ def gamma_w(dims: str, approx: str = "ma", *, alpha, beta, kappa, tail_model: st
         ``"loss"`` (default): loss-term dominance, gamma_w = 1 + K d_r/mu02 (the published form).
         ``"loss_gain"``: keeps the gain of the large-spin map, root of
         gamma_w - 1 = R (1 - E[r^(gamma_w - 1)]) in (1, loss value].
+    errors : {None, "nan", "raise"}
+        Points without an HCS (alpha = 1, beta = -1; no Sonine fixed point): NaN with one
+        counted warning (default, "nan") or ValueError (:func:`kinetics_sym.numeric.evaluate`).
 
     Returns
     -------
     float or ndarray
-        inf where no algebraic tail is generated (Pidduck, beta = -1).
+        inf where no algebraic tail is generated (Pidduck, beta = -1 with alpha < 1).
 
     >>> round(gamma_w("HD", alpha=0.9, beta=0.0, kappa=0.5), 4)
     10.6245
     >>> round(gamma_w("HS", alpha=0.9, beta=0.0, kappa=0.4, tail_model="loss_gain"), 3)
     9.497
     """
-    return _gamma("gamma_w", dims, approx, alpha, beta, kappa, tail_model)
+    return lookup("gamma_w", approx).func(dims, alpha=alpha, beta=beta, kappa=kappa,
+                                          tail_model=tail_model, errors=errors)
 
 
-def gamma_cw(dims: str, approx: str = "ma", *, alpha, beta, kappa):
+def gamma_cw(dims: str, approx: str = "ma", *, alpha, beta, kappa, errors=None):
     """gamma_cw at the HCS: density of x = c^2 w^2 ~ x^-gamma_cw."""
-    return _gamma("gamma_cw", dims, approx, alpha, beta, kappa)
+    return lookup("gamma_cw", approx).func(dims, alpha=alpha, beta=beta, kappa=kappa,
+                                           errors=errors)
 
 
 def _gammas(dims, approx, alpha, beta, kappa, tail_model="loss"):
