@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
-from kinetics_sym.model import KappaLimitWarning
+from kinetics_sym.model import RANGES, KappaLimitWarning
 from kinetics_sym.numeric import QUANTITIES, MissingValueWarning, evaluate, register_quantity
 from kinetics_sym.numeric import sonine as ns
 from kinetics_sym.numeric.tails import DivergentCumulantWarning
@@ -26,6 +26,12 @@ def _missing_warnings(record):
     return [w.message for w in record if isinstance(w.message, MissingValueWarning)]
 
 
+def _typical(name):
+    """A value inside the model range of a parameter (kinetics_sym.model.RANGES)."""
+    low, high = RANGES[name][:2]
+    return (low + high) / 2 if np.isfinite(high) else low + 1.0
+
+
 @pytest.mark.parametrize("key", sorted(QUANTITIES))
 def test_every_quantity_broadcasts_like_scalar_calls(key):
     name, approx = key
@@ -33,7 +39,12 @@ def test_every_quantity_broadcasts_like_scalar_calls(key):
     dims = entry.dims[-1]
     grid = {"alpha": np.array([[0.6], [0.8], [0.95]]), "beta": np.array([[0.0, 0.5]]),
             "kappa": KAPPA[dims], "theta": 1.2}
-    params = {k: grid[k] for k in entry.params}
+    if not set(entry.params) <= set(grid) | set(RANGES):
+        pytest.skip(f"{name}: a required parameter without a model range")
+    params = {k: grid[k] if k in grid else _typical(k) for k in entry.params}
+    if not any(np.ndim(v) for v in params.values()):   # no alpha/beta: broadcast the first one
+        first = entry.params[0]
+        params[first] = params[first] * np.array([[0.9], [1.0], [1.1]])
     out = _quiet(evaluate, name, dims, approx=approx, **params)
     shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
     assert isinstance(out, np.ndarray) and out.shape == shape
