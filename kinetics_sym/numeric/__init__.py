@@ -18,6 +18,7 @@ adds ``numeric/<topic>.py`` and one import line below.
 """
 from kinetics_sym.numeric.registry import (
     QUANTITIES,
+    MissingValueWarning,
     Quantity,
     evaluate,
     list_quantities,
@@ -32,7 +33,8 @@ from kinetics_sym.numeric import transport  # noqa: F401  (eta, lambda, mu, ... 
 from kinetics_sym.numeric import driven  # noqa: F401  (T_st, theta_st, a2_st, eps_cr, ...)
 
 __all__ = [
-    "Quantity", "QUANTITIES", "register_quantity", "register_hook", "list_quantities", "evaluate",
+    "MissingValueWarning", "Quantity", "QUANTITIES", "register_quantity", "register_hook",
+    "list_quantities", "evaluate",
     "theta_hcs", "h_theta", "zeta_Omega", "xi_t", "xi_r", "zeta", "collisional_moment",
     "MOMENT_ORDERS",
 ]
