@@ -212,3 +212,40 @@ def test_mpemba_protocol_of_article_6_standard_effect():
     assert a[0] == pytest.approx(b[0], rel=1e-4)
     swapped = mpemba_splitting("HD", t, A=(2 * tst, th1), B=(1.6 * tst, th0), eps=0.0, **kw)
     assert swapped["event"] == "none" and swapped["t_T"] == []
+
+
+_GRID = {"alpha": np.array([[0.6], [0.8], [0.95]]), "beta": np.array([[0.0, 0.5]])}
+_SPLIT = {"driving": "splitting", "kappa": 0.5, "eps": 0.5, **_GRID}
+_DRAG = {"driving": "drag", "alpha": np.array([0.5, 0.8, 0.95]), "xi0": 1.0,
+         "gamma": np.array([[0.0], [0.1]])}
+#: one parameter set per driven registry entry (their parameters depend on the driving)
+_DRIVEN_CASES = [("T_st", "ma", _SPLIT), ("theta_st", "ma", _SPLIT),
+                 ("eps_cr", "ma", {"driving": "splitting", "T0": 1.5, "theta0": 0.1,
+                                   "alpha": np.array([0.7, 0.9]), "beta": 0.5, "kappa": 0.5}),
+                 ("thermal_distance", "ma", {"T": np.array([0.5, 1.0, 2.0])})]
+_DRIVEN_CASES += [("T_st", a, _DRAG) for a in ("ma", "sonine", "sonine_a3")]
+_DRIVEN_CASES += [("a2_st", a, _DRAG) for a in ("sonine", "sonine_a3")]
+_DRIVEN_CASES += [("a3_st", "sonine_a3", _DRAG)]
+
+
+def test_driven_cases_cover_the_registry():
+    from kinetics_sym.numeric import QUANTITIES
+
+    driven = {k for k, e in QUANTITIES.items() if not e.params}
+    assert driven == {(n, a) for n, a, _ in _DRIVEN_CASES}
+
+
+@pytest.mark.parametrize("name,approx,params", _DRIVEN_CASES)
+def test_every_driven_quantity_broadcasts_like_scalar_calls(name, approx, params):
+    """Arrays give the scalar calls' values point by point (whole-grid evaluation)."""
+    from kinetics_sym.numeric import evaluate
+
+    arrays = {k: v for k, v in params.items() if not isinstance(v, str)}
+    out = evaluate(name, "HD", approx=approx, **params)
+    shape = np.broadcast_shapes(*(np.shape(v) for v in arrays.values()))
+    assert isinstance(out, np.ndarray) and out.shape == shape
+    for idx in np.ndindex(shape):
+        point = {k: (float(np.broadcast_to(v, shape)[idx]) if k in arrays else v)
+                 for k, v in params.items()}
+        scalar = evaluate(name, "HD", approx=approx, **point)
+        np.testing.assert_allclose(out[idx], scalar, rtol=1e-10, atol=1e-300)

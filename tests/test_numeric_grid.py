@@ -39,6 +39,9 @@ def test_every_quantity_broadcasts_like_scalar_calls(key):
     dims = entry.dims[-1]
     grid = {"alpha": np.array([[0.6], [0.8], [0.95]]), "beta": np.array([[0.0, 0.5]]),
             "kappa": KAPPA[dims], "theta": 1.2}
+    if not entry.params:
+        pytest.skip(f"{name}: its parameters depend on the driving; every driven quantity is "
+                    "broadcast-checked in tests/test_driven_numeric.py")
     if not set(entry.params) <= set(grid) | set(RANGES):
         pytest.skip(f"{name}: a required parameter without a model range")
     params = {k: grid[k] if k in grid else _typical(k) for k in entry.params}
