@@ -14,8 +14,6 @@ __all__ = ["run_local", "run_dask", "DASK_MISSING"]
 
 DASK_MISSING = ("--scheduler needs dask.distributed, which is not installed; install the extra: "
                 "pip install -e \".[dask]\"")
-#: times a point is tried again after its pool broke (a killed process takes its peers down)
-POOL_RETRIES = 1
 
 
 def _failed(reason: str) -> dict:
@@ -26,36 +24,48 @@ def _failed(reason: str) -> dict:
 def run_local(tasks: dict, workers: int | None):
     """Run ``tasks`` ({index: task}) on a ``ProcessPoolExecutor`` of ``workers`` processes.
 
-    A process killed from outside (out of memory, a signal) breaks the pool: the points that
-    were still pending are then tried once more in a new pool, and a point that breaks it twice
-    is recorded as failed.
+    A process killed from outside (out of memory, a signal) breaks the whole pool, so the
+    points that had not finished are then run once more, each in a pool of its own
+    (``workers`` at a time): a point that kills its process again is recorded as failed, and
+    the others finish normally.
     """
     from kinetics_sym.sweep.runner import run_point
 
     workers = workers or os.cpu_count() or 1
-    attempts = {i: 0 for i in tasks}
-    pending = dict(tasks)
-    while pending:
-        broken = []
-        with ProcessPoolExecutor(max_workers=min(workers, len(pending))) as pool:
-            futures = {pool.submit(run_point, task): i for i, task in pending.items()}
-            for fut in as_completed(futures):
-                i = futures[fut]
-                try:
-                    res = fut.result()
-                except BrokenProcessPool:
-                    broken.append(i)
-                    continue
-                except Exception as exc:   # e.g. a result that cannot be unpickled
-                    res = _failed(f"{type(exc).__name__}: {exc}")
-                pending.pop(i)
-                yield i, res
-        for i in broken:
-            attempts[i] += 1
-            if attempts[i] > POOL_RETRIES:
-                pending.pop(i)
-                yield i, _failed("BrokenProcessPool: the worker process died (killed or out "
-                                 "of memory) while this point was running or queued")
+    broken = []
+    with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
+        futures = {pool.submit(run_point, task): i for i, task in tasks.items()}
+        for fut in as_completed(futures):
+            try:
+                yield futures[fut], fut.result()
+            except BrokenProcessPool:
+                broken.append(futures[fut])
+            except Exception as exc:   # e.g. a result that cannot be unpickled
+                yield futures[fut], _failed(f"{type(exc).__name__}: {exc}")
+    broken.sort()
+    for start in range(0, len(broken), workers):
+        yield from _isolated({i: tasks[i] for i in broken[start:start + workers]})
+
+
+def _isolated(tasks: dict):
+    """Run each task in a one-process pool of its own (after a pool broke)."""
+    from kinetics_sym.sweep.runner import run_point
+
+    pools = {i: ProcessPoolExecutor(max_workers=1) for i in tasks}
+    try:
+        futures = {pools[i].submit(run_point, task): i for i, task in tasks.items()}
+        for fut in as_completed(futures):
+            try:
+                res = fut.result()
+            except BrokenProcessPool:
+                res = _failed("BrokenProcessPool: the process running this point died "
+                              "(killed or out of memory), twice")
+            except Exception as exc:
+                res = _failed(f"{type(exc).__name__}: {exc}")
+            yield futures[fut], res
+    finally:
+        for pool in pools.values():
+            pool.shutdown(wait=True)
 
 
 def run_dask(tasks: dict, workers: int | None, scheduler: str):

@@ -402,21 +402,28 @@ def _check_keys_used(sweep: Sweep, points: list[Point]) -> None:
         d.pop("source", None)
         return _canonical(d)
 
-    base = points[0].scene
     for key in sweep.axis_keys:
         vals = list(dict.fromkeys(_canonical(p.values[key]) for p in points))
-        trial = copy.deepcopy(base)
-        if len(vals) > 1:
-            _set(trial, key, json.loads(vals[1]))
+        trials = []
+        for p in points:   # a key may matter only at some points (initial.path for type=file)
+            if len(vals) > 1:
+                other = next(v for v in vals if v != _canonical(p.values[key]))
+                trials.append((p.scene, json.loads(other)))
+            else:
+                v = p.values[key]
+                if isinstance(v, bool) or not isinstance(v, (int, float)):
+                    break
+                trials.append((p.scene, type(v)(v * 1.25 + 1)))
         else:
-            v = base and _get(base, key)
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                continue
-            _set(trial, key, type(v)(v * 1.25 + 1))
-        try:
-            changed = parsed(trial) != parsed(base)
-        except ValueError:
-            changed = True   # the parser reads the key (and rejects the probe value)
-        if not changed:
-            raise ValueError(f"axis key {key!r} does not change the scene: unknown key "
-                             "(see docs/dsmc.md for the scene keys)")
+            if not any(_changes(base, key, value, parsed) for base, value in trials):
+                raise ValueError(f"axis key {key!r} does not change the scene: unknown key "
+                                 "(see docs/dsmc.md for the scene keys)")
+
+
+def _changes(base: dict, key: str, value, parsed) -> bool:
+    trial = copy.deepcopy(base)
+    _set(trial, key, value)
+    try:
+        return parsed(trial) != parsed(base)
+    except ValueError:
+        return True   # the parser reads the key (and rejects the probe value)
