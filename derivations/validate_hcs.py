@@ -2,8 +2,10 @@
 
 Issue 3, item 6. Two stages:
 
-1. ``--run``: DSMC of the free-cooling homogeneous gas for uniform disks (HD, kappa = 1/2) and
-   spheres (HS, kappa = 2/5) at a spread of (alpha, beta), including strongly non-Gaussian points.
+1. ``--run``: the sweep ``docs/sweeps/hcs_validation.toml`` (``kinetics_sym.sweep``, resumable,
+   output in ``runs/hcs_validation/``): DSMC of the free-cooling homogeneous gas for uniform
+   disks (HD, kappa = 1/2) and spheres (HS, kappa = 2/5) at a spread of (alpha, beta), including
+   strongly non-Gaussian points.
    Each point: N particles, several independent replicas, started from a two-temperature
    Maxwellian at the MA theta_HCS (so that theta, which relaxes slowly for beta -> -1, starts near
    its HCS value), run to s = S_MAX collisions per particle (s = accepted collisions / N) and
@@ -16,9 +18,10 @@ Issue 3, item 6. Two stages:
 
 Usage::
 
-    python derivations/validate_hcs.py --run          # DSMC (~3.5 min on one core) + report
+    python derivations/validate_hcs.py --run          # DSMC sweep (~4 CPU-min) + report
     python derivations/validate_hcs.py                # report only, from the stored raw results
     python derivations/validate_hcs.py --run --quick  # tiny smoke run into a temporary directory
+    python derivations/validate_hcs.py --compare DIR  # a sweep's results vs the stored table
 """
 from __future__ import annotations
 
@@ -28,7 +31,7 @@ import json
 import math
 import sys
 import tempfile
-import time
+import tomllib
 import warnings
 from pathlib import Path
 
@@ -39,6 +42,7 @@ sys.path.insert(0, str(ROOT))
 
 from kinetics_sym.dsmc import parse_scene, run_scene  # noqa: E402
 from kinetics_sym.numeric import evaluate, list_quantities  # noqa: E402
+from kinetics_sym.sweep import parse_sweep, point_dir, run_sweep  # noqa: E402
 
 KAPPA = {"HD": 0.5, "HS": 0.4}
 #: (alpha, beta): the issue's strongly non-Gaussian points plus a beta scan at alpha = 0.7 and 0.9
@@ -50,7 +54,10 @@ CSV = ROOT / "tables" / "hcs_dsmc_validation.csv"
 TEX = ROOT / "tables" / "hcs_dsmc_validation.tex"
 FIG = ROOT / "docs" / "figures" / "hcs_validation.png"
 FIG_TAILS = ROOT / "docs" / "figures" / "tails.png"
-#: run parameters of the stored results (N, replicas, s_max, s_from, batch_prob; ``--workers``)
+SWEEP = ROOT / "docs" / "sweeps" / "hcs_validation.toml"
+WORK = ROOT / "runs" / "hcs_validation"
+#: run parameters of the stored results (N, replicas, s_max, s_from, batch_prob); the sweep file
+#: spells them out per point (run_for), and a test checks that it gives these scenes
 FULL = {"N": 100000, "replicas": 4, "s_max": 20.0, "s_from": 8.0, "batch_prob": 0.05}
 QUICK = {"N": 20000, "replicas": 2, "s_max": 6.0, "s_from": 3.0, "batch_prob": 0.05}
 
@@ -97,14 +104,30 @@ def _round(x, digits=6):
     return x if not math.isfinite(x) else float(f"{x:.{digits}g}")
 
 
-def run_point(dims: str, alpha: float, beta: float, run: dict, workdir: Path, seed: int = 11):
-    """Run one point; return the compact record (steady means, SEMs, histograms, timing)."""
+def validation_sweep(quick: bool = False):
+    """The sweep of ``docs/sweeps/hcs_validation.toml`` (``quick``: QUICK run parameters)."""
+    raw = tomllib.loads(SWEEP.read_text())
+    if quick:
+        raw["sweep"]["replicas"] = QUICK["replicas"]
+        for row in raw["axes"][1]["values"]:   # alpha, beta, N, s_max, s_from
+            row[2:] = [QUICK["N"], QUICK["s_max"], QUICK["s_from"]]
+    return parse_sweep(raw, source=str(SWEEP))
+
+
+def point_record(point, pdir: Path) -> dict:
+    """The compact record of one finished sweep point (steady means, SEMs, histograms)."""
     import pandas as pd
 
-    out = workdir / point_key(dims, alpha, beta)
-    summary = run_scene(scene_for(dims, alpha, beta, run, seed), out, progress=False)
-    hist = pd.read_csv(out / "histograms.csv")
-    rec = {"dims": dims, "alpha": alpha, "beta": beta, "kappa": KAPPA[dims], "run": run,
+    sc = point.scene
+    summary = json.loads((pdir / "summary.json").read_text())
+    hist = pd.read_csv(pdir / "histograms.csv")
+    dims = sc["particles"]["dims"]
+    run = {"N": sc["run"]["N"], "replicas": sc["run"]["replicas"],
+           "s_max": sc["run"]["collisions_per_particle"],
+           "s_from": sc["observables"]["steady_from"], "batch_prob": sc["run"]["batch_prob"],
+           "workers": 1}
+    rec = {"dims": dims, "alpha": sc["collisions"]["alpha"], "beta": sc["collisions"]["beta"],
+           "kappa": sc["particles"]["kappa"], "run": run, "seed": point.seed,
            "steady": {k: {"mean": _round(v["mean"]), "sem": _round(v["sem"])}
                       for k, v in summary["steady"].items()},
            "wall_time_s": round(summary["wall_time_s"], 2),
@@ -118,26 +141,58 @@ def run_point(dims: str, alpha: float, beta: float, run: dict, workdir: Path, se
     return rec
 
 
-def run_all(run: dict, points=None, raw_path: Path = RAW, workdir: Path | None = None) -> dict:
-    """Run every point (resuming from ``raw_path`` if it already holds a point) and store it."""
-    points = points or [(d, a, b) for d in ("HD", "HS") for a, b in POINTS]
-    raw = json.loads(raw_path.read_text()) if raw_path.is_file() else {}
+def run_all(workers: int | None = None, quick: bool = False, raw_path: Path = RAW,
+            workdir: Path = WORK) -> dict:
+    """Run the validation sweep (resuming in ``workdir``) and store the compact raw results."""
+    sweep = validation_sweep(quick)
+    res = run_sweep(sweep, workdir, workers=workers)
+    if res["failed"]:
+        bad = res["table"][res["table"]["status"] != "ok"]
+        raise RuntimeError(f"{res['failed']} validation points failed: "
+                           f"{list(zip(bad['point'], bad['error']))}")
+    raw = {}
+    for p in sweep.points():
+        sc = p.scene
+        key = point_key(sc["particles"]["dims"], sc["collisions"]["alpha"],
+                        sc["collisions"]["beta"])
+        raw[key] = point_record(p, point_dir(workdir, p))
     raw_path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory() as tmp:
-        work = Path(workdir or tmp)
-        for i, (dims, a, b) in enumerate(points):
-            key = point_key(dims, a, b)
-            run_ab = run_for(b, run)
-            if key in raw and raw[key]["run"] == run_ab:
-                continue
-            t0 = time.time()
-            raw[key] = run_point(dims, a, b, run_ab, work, seed=11 + i)
-            raw_path.write_text(json.dumps(raw, indent=1, sort_keys=True) + "\n")
-            st = raw[key]["steady"]
-            print(f"{key:>16}: theta={st['theta']['mean']:.4f}+-{st['theta']['sem']:.4f} "
-                  f"a20={st['a20']['mean']:+.4f} a02={st['a02']['mean']:+.4f} "
-                  f"a11={st['a11']['mean']:+.4f}  ({time.time() - t0:.0f} s)", flush=True)
+    raw_path.write_text(json.dumps(raw, indent=1, sort_keys=True) + "\n")
     return raw
+
+
+def compare_with_table(results_csv: Path, table_csv: Path = CSV) -> list[dict]:
+    """Point-by-point z-scores of a sweep's DSMC means against the stored table.
+
+    z = (new - stored) / sqrt(sem_new^2 + sem_stored^2) for theta, a20, a02, a11, a00_1; and
+    the largest relative difference of the theory columns (deterministic: should be ~1e-6,
+    the table's 6 significant digits).
+    """
+    import pandas as pd
+
+    new = pd.read_csv(results_csv)
+    old = pd.read_csv(table_csv)
+    out = []
+    for _, r in new.iterrows():
+        ref = old[(old.dims == r["dims"]) & (old.alpha == r["alpha"]) & (old.beta == r["beta"])]
+        if ref.empty or r["status"] != "ok":
+            continue
+        ref = ref.iloc[0]
+        for q in ("theta", "a20", "a02", "a11", "a00_1"):
+            if f"{q}_dsmc" not in r or not math.isfinite(r[f"{q}_dsmc"]):
+                continue
+            sem = math.hypot(r[f"{q}_dsmc_sem"], ref[f"{q}_dsmc_sem"])
+            out.append({"dims": r["dims"], "alpha": r["alpha"], "beta": r["beta"], "q": q,
+                        "new": r[f"{q}_dsmc"], "stored": ref[f"{q}_dsmc"], "sem": sem,
+                        "z": (r[f"{q}_dsmc"] - ref[f"{q}_dsmc"]) / sem})
+        for col in ("theta_ma", "theta_sonine", "a20_sonine", "a02_sonine", "a11_sonine",
+                    "a00_1_sonine", "gamma_w_ma", "gamma_w_gain"):
+            a, b = r.get(col, math.nan), ref[col]
+            if math.isfinite(a) and math.isfinite(b):
+                out.append({"dims": r["dims"], "alpha": r["alpha"], "beta": r["beta"],
+                            "q": col, "new": a, "stored": b, "sem": math.nan,
+                            "z": math.nan, "rel": abs(a / b - 1)})
+    return out
 
 
 # --------------------------------------------------------------------------- theory
@@ -411,20 +466,37 @@ def report(raw: dict, quick: bool = False) -> list[dict]:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--run", action="store_true", help="run the DSMC points (else: report)")
+    parser.add_argument("--run", action="store_true", help="run the DSMC sweep (else: report)")
     parser.add_argument("--quick", action="store_true", help="tiny smoke run (temporary output)")
-    parser.add_argument("--workers", type=int, default=1, help="processes per point (replicas)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local processes running points (default: one per core)")
+    parser.add_argument("--compare", metavar="DIR",
+                        help="compare DIR/results.csv of a validation sweep with the table")
     args = parser.parse_args(argv)
-    run = dict(QUICK if args.quick else FULL, workers=args.workers)
+    if args.compare:
+        rows = compare_with_table(Path(args.compare) / "results.csv")
+        z = [r for r in rows if math.isfinite(r["z"])]
+        for r in z:
+            print(f"{r['dims']} ({r['alpha']:g},{r['beta']:+g}) {r['q']:>6}: new {r['new']:.5g} "
+                  f"stored {r['stored']:.5g}  z = {r['z']:+.2f}")
+        worst = max(z, key=lambda r: abs(r["z"]))
+        rel = max(r["rel"] for r in rows if "rel" in r)
+        print(f"{len(z)} DSMC comparisons: rms z = {math.sqrt(np.mean([r['z'] ** 2 for r in z])):.2f}, "
+              f"worst |z| = {abs(worst['z']):.2f} ({worst['dims']} {worst['alpha']:g},"
+              f"{worst['beta']:+g} {worst['q']}), {sum(abs(r['z']) > 3 for r in z)} with |z| > 3; "
+              f"theory columns: max relative difference {rel:.1e}")
+        return 0
     raw_path = RAW
-    if args.quick:
-        raw_path = Path(tempfile.mkdtemp()) / "raw.json"
     if args.run:
-        raw = run_all(run, raw_path=raw_path)
+        if args.quick:
+            tmp = Path(tempfile.mkdtemp())
+            raw = run_all(args.workers, quick=True, raw_path=tmp / "raw.json",
+                          workdir=tmp / "sweep")
+        else:
+            raw = run_all(args.workers)
     else:
         raw = json.loads(raw_path.read_text())
-    if "report" in globals():
-        globals()["report"](raw, quick=args.quick)
+    report(raw, quick=args.quick)
     return 0
 
 

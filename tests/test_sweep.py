@@ -306,3 +306,39 @@ def test_scheduler_without_dask_is_a_clear_error(tmp_path, monkeypatch, capsys):
     assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--scheduler", "local",
                  "--quiet"]) == 2
     assert 'pip install -e ".[dask]"' in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------- HCS validation
+def test_hcs_validation_sweep_gives_the_validation_scenes_and_theory():
+    """docs/sweeps/hcs_validation.toml expands to the scenes of validate_hcs.scene_for/run_for
+    (up to the seed), and its theory columns equal the script's own theory (Sonine through
+    numeric_sonine.hcs_state in one solve vs one evaluate call per quantity)."""
+    sys.path.insert(0, str(ROOT / "derivations"))
+    import validate_hcs as v
+
+    from kinetics_sym.dsmc import parse_scene
+    from kinetics_sym.sweep.theory import scene_params, theory_columns
+
+    sweep = v.validation_sweep()
+    pts = sweep.points()
+    assert len(pts) == 2 * len(v.POINTS)
+    assert {(p.scene["particles"]["dims"], p.scene["collisions"]["alpha"],
+             p.scene["collisions"]["beta"]) for p in pts} == {
+        (d, a, b) for d in ("HD", "HS") for a, b in v.POINTS}
+    drop = ("seed", "workers", "checkpoint_every", "source")
+    for p in pts:
+        sc = parse_scene(p.scene)
+        want = v.scene_for(sc.dims, sc.alpha, sc.beta, v.run_for(sc.beta, v.FULL)).to_dict()
+        got = sc.to_dict()
+        assert {k: x for k, x in got.items() if k not in drop} == \
+            {k: x for k, x in want.items() if k not in drop}, p.label
+    for p in pts[1:3] + pts[12:13]:   # (HD 0.9, 0), (HD 0.9, 0.5), (HS 0.7, -0.5)
+        sc = parse_scene(p.scene)
+        cols, _ = theory_columns(sweep.theory, scene_params(sc))
+        th = v.theory(sc.dims, sc.alpha, sc.beta)
+        assert cols["theta_ma"] == th["theta_ma"]
+        assert cols["gamma_w_gain"] == th["gamma_w_gain_ma"]
+        for c in ("theta", "a20", "a02", "a11", "a00_1"):
+            if sc.dims == "HS" or c != "a00_1":
+                ref = th["theta_sonine" if c == "theta" else f"{c}_sonine"]
+                assert cols[f"{c}_sonine"] == pytest.approx(ref, rel=1e-9, abs=1e-12), c

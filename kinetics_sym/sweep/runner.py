@@ -145,6 +145,38 @@ def write_table(rows: list[dict], out: Path):
     return df
 
 
+class RowAppender:
+    """``results.csv`` grown one row at a time, in the order points finish.
+
+    A row with a column the file does not have yet (a point recording other observables)
+    rewrites the file with the wider header; :func:`write_table` writes the final, sorted table.
+    """
+
+    def __init__(self, out: Path, rows: list[dict]):
+        self.out, self.rows = Path(out), list(rows)
+        self.columns: list[str] = []
+        self._rewrite()
+
+    def _rewrite(self) -> None:
+        import pandas as pd
+
+        self.columns = list(pd.DataFrame(self.rows).columns) if self.rows else []
+        tmp = self.out / "results.csv.tmp"
+        pd.DataFrame(self.rows, columns=self.columns or None).to_csv(tmp, index=False)
+        os.replace(tmp, self.out / "results.csv")
+
+    def add(self, row: dict) -> None:
+        import pandas as pd
+
+        self.rows.append(row)
+        if not self.columns or set(row) - set(self.columns):
+            self._rewrite()
+            return
+        with open(self.out / "results.csv", "a", newline="") as fh:
+            pd.DataFrame([row], columns=self.columns).to_csv(fh, index=False, header=False)
+            fh.flush()
+
+
 # --------------------------------------------------------------------------- the driver side
 def _finished(pdir: Path, point) -> dict | None:
     """The stored result of a point finished before (same hash, status ok), else None."""
@@ -166,7 +198,7 @@ def _record(pdir: Path, point, res: dict) -> None:
 
 
 def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = None,
-              quiet: bool | None = None, figures: bool = True, serial: bool = False):
+              quiet: bool | None = None, figures: bool = True, serial: bool | None = None):
     """Run every unfinished point of ``sweep`` and write the results to ``out``.
 
     Parameters
@@ -184,9 +216,10 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
         No progress bar.
     figures : bool
         Draw the standard figures at the end.
-    serial : bool
-        Run the points one after the other in this process (no pool; for benchmarks and
-        debugging).
+    serial : bool, optional
+        Run the points one after the other in this process (no pool). Default: True for
+        evaluator-only sweeps without a scheduler (milliseconds a point: processes would only
+        add overhead), False for DSMC sweeps.
 
     Returns
     -------
@@ -195,6 +228,8 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
     from kinetics_sym.progress import progress
 
     out = Path(out)
+    if serial is None:
+        serial = sweep.mode == "evaluate" and scheduler is None and workers is None
     (out / "points").mkdir(parents=True, exist_ok=True)
     _write_json(out / "sweep.json", _describe(sweep))
     points = sweep.points()
@@ -206,7 +241,8 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
         else:
             results[p.index] = _refresh_theory(sweep, p, done)
     skipped = len(results)
-    rows = lambda: [make_row(sweep, p, results[p.index]) for p in points if p.index in results]
+    table = RowAppender(out, [make_row(sweep, p, results[p.index]) for p in points
+                              if p.index in results])
     tasks = {p.index: {"scene": p.scene, "params": p.params, "dir": str(point_dir(out, p)),
                        "theory": [t.to_dict() for t in sweep.theory]} for p in todo}
     by_index = {p.index: p for p in points}
@@ -219,13 +255,14 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
             _record(point_dir(out, p), p, res)
             results[index] = res
             failed += res["status"] != "ok"
-            write_table(rows(), out)
+            table.add(make_row(sweep, p, res))
             bar.update(1)
             if failed:
                 bar.set_postfix(failed=failed)
     finally:
         bar.close()
-    table = write_table(rows(), out)
+    table = write_table([make_row(sweep, p, results[p.index]) for p in points
+                         if p.index in results], out)
     if figures and len(table):
         from kinetics_sym.sweep.figures import plot_sweep
 

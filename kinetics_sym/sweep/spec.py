@@ -79,8 +79,9 @@ class Point:
 
     @property
     def label(self) -> str:
-        """Short human-readable form, e.g. ``alpha=0.9,beta=-0.5``."""
-        return ",".join(f"{k.split('.')[-1]}={_short(v)}" for k, v in self.values.items())
+        """Short human-readable form, e.g. ``alpha=0.9,beta=-0.5`` (scalar axis values only)."""
+        return ",".join(f"{k.split('.')[-1]}={_short(v)}" for k, v in self.values.items()
+                        if not isinstance(v, (list, dict)))
 
 
 @dataclass
