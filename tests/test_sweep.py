@@ -342,3 +342,23 @@ def test_hcs_validation_sweep_gives_the_validation_scenes_and_theory():
             if sc.dims == "HS" or c != "a00_1":
                 ref = th["theta_sonine" if c == "theta" else f"{c}_sonine"]
                 assert cols[f"{c}_sonine"] == pytest.approx(ref, rel=1e-9, abs=1e-12), c
+
+
+def test_changed_theory_recomputes_columns_without_rerunning_points(quick_run, tmp_path):
+    import shutil
+
+    sweep, out, first = quick_run
+    shutil.copytree(out, tmp_path / "c")
+    raw = quick_raw()
+    raw["theory"] = [{"quantity": "gamma_w", "approx": "ma"},
+                     {"quantity": "theta_hcs", "approx": "sonine", "column": "theta_sonine",
+                      "params": {"variant": "linear"}}]
+    res = run_sweep(parse_sweep(raw), tmp_path / "c", serial=True, quiet=True, figures=False)
+    assert res["ran"] == 0 and res["skipped"] == 4
+    t = res["table"]
+    assert "theta_ma" not in t and list(t["theta_dsmc"]) == list(first["table"]["theta_dsmc"])
+    for _, row in t.iterrows():
+        p = dict(alpha=row["alpha"], beta=row["beta"], kappa=0.5)
+        assert row["gamma_w_ma"] == evaluate("gamma_w", "HD", **p)
+        assert row["theta_sonine"] == evaluate("theta_hcs", "HD", approx="sonine",
+                                               variant="linear", **p)

@@ -95,6 +95,7 @@ def run_point(task: dict) -> dict:
         else:
             params = dict(task["params"])
         res["theory"], res["theory_errors"] = theory_columns(specs, params)
+        res["theory_specs"] = [t.to_dict() for t in specs]
     except Exception as exc:   # a bad point is recorded and the sweep goes on
         res["status"] = "failed"
         res["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ")
@@ -272,7 +273,7 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
 
 def _refresh_theory(sweep, point, res: dict) -> dict:
     """Recompute the theory columns of a finished point if the [[theory]] list changed."""
-    if all(t.column in res.get("theory", {}) for t in sweep.theory):
+    if res.get("theory_specs") == [t.to_dict() for t in sweep.theory]:
         return res
     from kinetics_sym.dsmc import parse_scene
     from kinetics_sym.sweep.theory import scene_params, theory_columns
@@ -280,6 +281,7 @@ def _refresh_theory(sweep, point, res: dict) -> dict:
     params = scene_params(parse_scene(point.scene)) if point.scene else point.params
     res = dict(res)
     res["theory"], res["theory_errors"] = theory_columns(sweep.theory, params)
+    res["theory_specs"] = [t.to_dict() for t in sweep.theory]
     return res
 
 
