@@ -1,4 +1,4 @@
-"""Sweeps: file validation, expansion and seeds, per-point output, resume, failures, Dask = local."""
+"""Sweeps: validation, expansion and seeds, per-point output, resume, failures, Dask = local."""
 import copy
 import json
 import multiprocessing as mp
@@ -17,7 +17,7 @@ import pytest
 from kinetics_sym.cli.main import main
 from kinetics_sym.numeric import evaluate
 from kinetics_sym.sweep import load_sweep, parse_sweep, point_dir, point_seed, run_sweep
-from kinetics_sym.sweep import executors, runner
+from kinetics_sym.sweep import executors, point
 
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = ROOT / "docs" / "sweeps" / "quick.toml"
@@ -243,12 +243,12 @@ def _die(task):
             "summary": None, "wall_time_s": 0.0}
 
 
-_die.__module__, _die.__qualname__ = "kinetics_sym.sweep.runner", "run_point"
+_die.__module__, _die.__qualname__ = "kinetics_sym.sweep.point", "run_point"
 
 
 @pytest.mark.skipif(mp.get_start_method() != "fork", reason="patching needs forked workers")
 def test_killed_worker_process_is_recorded_as_failed(monkeypatch):
-    monkeypatch.setattr(runner, "run_point", _die)
+    monkeypatch.setattr(point, "run_point", _die)
     tasks = {0: {"dir": "a"}, 1: {"dir": "die"}, 2: {"dir": "b"}}
     got = dict(executors.run_local(tasks, workers=1))
     assert got[1]["status"] == "failed" and "died" in got[1]["error"]

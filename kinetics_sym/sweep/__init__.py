@@ -11,7 +11,8 @@ See docs/sweeps.md for the file layout, the output directory, resuming and runni
 """
 from __future__ import annotations
 
-from kinetics_sym.sweep.runner import SweepResult, point_dir, run_point, run_sweep
+from kinetics_sym.sweep.point import run_point
+from kinetics_sym.sweep.runner import SweepResult, point_dir, run_sweep
 from kinetics_sym.sweep.spec import (
     Axis,
     Point,

@@ -10,15 +10,12 @@ import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 
+from kinetics_sym.sweep import point
+
 __all__ = ["run_local", "run_dask", "DASK_MISSING"]
 
 DASK_MISSING = ("--scheduler needs dask.distributed, which is not installed; install the extra: "
                 "pip install -e \".[dask]\"")
-
-
-def _failed(reason: str) -> dict:
-    return {"status": "failed", "error": reason, "steady": {}, "theory": {},
-            "theory_errors": {}, "summary": None, "wall_time_s": float("nan")}
 
 
 def run_local(tasks: dict, workers: int | None):
@@ -29,19 +26,17 @@ def run_local(tasks: dict, workers: int | None):
     (``workers`` at a time): a point that kills its process again is recorded as failed, and
     the others finish normally.
     """
-    from kinetics_sym.sweep.runner import run_point
-
     workers = workers or os.cpu_count() or 1
     broken = []
     with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
-        futures = {pool.submit(run_point, task): i for i, task in tasks.items()}
+        futures = {pool.submit(point.run_point, task): i for i, task in tasks.items()}
         for fut in as_completed(futures):
             try:
                 yield futures[fut], fut.result()
             except BrokenProcessPool:
                 broken.append(futures[fut])
             except Exception as exc:   # e.g. a result that cannot be unpickled
-                yield futures[fut], _failed(f"{type(exc).__name__}: {exc}")
+                yield futures[fut], point.failed_result(f"{type(exc).__name__}: {exc}")
     broken.sort()
     for start in range(0, len(broken), workers):
         yield from _isolated({i: tasks[i] for i in broken[start:start + workers]})
@@ -49,19 +44,17 @@ def run_local(tasks: dict, workers: int | None):
 
 def _isolated(tasks: dict):
     """Run each task in a one-process pool of its own (after a pool broke)."""
-    from kinetics_sym.sweep.runner import run_point
-
     pools = {i: ProcessPoolExecutor(max_workers=1) for i in tasks}
     try:
-        futures = {pools[i].submit(run_point, task): i for i, task in tasks.items()}
+        futures = {pools[i].submit(point.run_point, task): i for i, task in tasks.items()}
         for fut in as_completed(futures):
             try:
                 res = fut.result()
             except BrokenProcessPool:
-                res = _failed("BrokenProcessPool: the process running this point died "
+                res = point.failed_result("BrokenProcessPool: the process running this point died "
                               "(killed or out of memory), twice")
             except Exception as exc:
-                res = _failed(f"{type(exc).__name__}: {exc}")
+                res = point.failed_result(f"{type(exc).__name__}: {exc}")
             yield futures[fut], res
     finally:
         for pool in pools.values():
@@ -72,7 +65,7 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
     """Run ``tasks`` on dask.distributed: a new ``LocalCluster`` (``scheduler="local"``) or
     the scheduler at the address ``scheduler`` (``tcp://host:8786``).
 
-    Each point is one ``client.submit(run_point, task, pure=False)``; results come back through
+    Each point is one ``client.submit(point.run_point, task, pure=False)``; results come back through
     the scheduler as they finish (``as_completed``). A worker that dies is handled by Dask
     (the task is moved to another worker, up to ``distributed.scheduler.allowed-failures``
     times); a point that still fails is recorded as failed.
@@ -83,8 +76,6 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
         from dask.distributed import as_completed as dask_completed
     except ImportError:
         raise ValueError(DASK_MISSING) from None
-    from kinetics_sym.sweep.runner import run_point
-
     cluster = None
     # DSMC replicas run in a process pool inside the point: worker processes may not be daemons
     with dask.config.set({"distributed.worker.daemon": False}):
@@ -101,7 +92,7 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
                                  "'local' or the address of a running dask scheduler "
                                  "(tcp://host:8786)") from None
     try:
-        futures = {client.submit(run_point, task, pure=False, key=f"sweep-point-{i}-"
+        futures = {client.submit(point.run_point, task, pure=False, key=f"sweep-point-{i}-"
                                  f"{os.path.basename(task['dir'])}"): i
                    for i, task in tasks.items()}
         for fut in dask_completed(futures):
@@ -109,7 +100,7 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
             try:
                 res = fut.result()
             except Exception as exc:   # KilledWorker, lost connection, ...
-                res = _failed(f"{type(exc).__name__}: {exc}")
+                res = point.failed_result(f"{type(exc).__name__}: {exc}")
             yield i, res
     finally:
         client.close()

@@ -19,11 +19,9 @@ LINESTYLES = ("-", "--", ":", "-.")
 
 def figure_pairs(sweep, table) -> list[tuple[str, str | None]]:
     """(x column, series column or None): every pair of numeric axes with > 1 value."""
-    from kinetics_sym.sweep.runner import _column
-
     cols = []
     for key in sweep.axis_keys:
-        c = _column(sweep, key)
+        c = sweep.column(key)
         if c in table and table[c].nunique() > 1 and _numeric(table[c]):
             cols.append(c)
     if len(cols) == 1:
@@ -58,15 +56,13 @@ def plot_sweep(sweep, table, outdir) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from kinetics_sym.sweep.runner import _column
-
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     ok = table[table["status"] == "ok"]
     panels = _panels(sweep, ok)
     if ok.empty or not panels:
         return []
-    axis_cols = [_column(sweep, k) for k in sweep.axis_keys if _column(sweep, k) in ok]
+    axis_cols = [sweep.column(k) for k in sweep.axis_keys if sweep.column(k) in ok]
     written = []
     for x, series in figure_pairs(sweep, ok):
         rest = [c for c in axis_cols if c not in (x, series) and ok[c].nunique() > 1]

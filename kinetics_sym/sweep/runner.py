@@ -6,8 +6,9 @@ Output directory layout (``docs/sweeps.md``)::
     DIR/points/<label>-<hash>/       one directory per point: the DSMC output of
                                      kinetics_sym.dsmc.run_scene (summary.json, timeseries.csv,
                                      checkpoints/, ...) and point.json, written last
-    DIR/results.csv, results.parquet the tidy table, one row per point, rewritten (atomically)
-                                     each time a point ends; Parquet when pyarrow is installed
+    DIR/results.csv, results.parquet the tidy table, one row per point: a row appended as each
+                                     point ends, the whole table rewritten in grid order at the
+                                     end; Parquet when pyarrow is installed
     DIR/figures/*.png                one figure per pair of axes (kinetics_sym.sweep.figures)
 
 ``point.json`` marks a finished point. A rerun skips points whose ``point.json`` says ``ok`` for
@@ -22,11 +23,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import time
-import traceback
 from pathlib import Path
 
-__all__ = ["run_point", "run_sweep", "SweepResult", "point_dir"]
+from kinetics_sym.sweep.executors import run_dask, run_local
+from kinetics_sym.sweep.point import run_point
+
+__all__ = ["run_sweep", "SweepResult", "point_dir", "make_row", "write_table", "RowAppender"]
 
 
 class SweepResult(dict):
@@ -52,67 +54,12 @@ def _plain(x):
         return str(x)
 
 
-# --------------------------------------------------------------------------- the worker side
-def run_point(task: dict) -> dict:
-    """Run one point (DSMC scene and/or theory columns); never raises for a bad point.
-
-    Parameters
-    ----------
-    task : dict
-        ``{"scene": dict | None, "params": dict | None, "theory": [TheorySpec dicts],
-        "dir": str}``: plain data, cheap to ship to a process or a Dask worker.
-
-    Returns
-    -------
-    dict
-        ``status`` ("ok" or "failed"), ``error``, ``steady`` {obs: {mean, sem}}, ``theory``
-        {column: value}, ``theory_errors``, ``wall_time_s``, ``summary`` (the run's summary).
-    """
-    from kinetics_sym.sweep.spec import TheorySpec
-    from kinetics_sym.sweep.theory import scene_params, theory_columns
-
-    t0 = time.perf_counter()
-    res = {"status": "ok", "error": "", "steady": {}, "theory": {}, "theory_errors": {},
-           "summary": None}
-    try:
-        specs = [TheorySpec(**t) for t in task["theory"]]
-        if task["scene"] is not None:
-            from kinetics_sym.dsmc import parse_scene, run_scene
-
-            scene = parse_scene(task["scene"])
-            params = scene_params(scene)
-            out = Path(task["dir"])
-            resume = (out / "checkpoints").is_dir() and any((out / "checkpoints").iterdir())
-            try:
-                summary = run_scene(scene, out, resume=resume, progress=False)
-            except ValueError:
-                if not resume:
-                    raise
-                summary = run_scene(scene, out, resume=False, progress=False)
-            res["summary"] = summary
-            res["steady"] = {k: {"mean": v["mean"], "sem": v["sem"]}
-                             for k, v in summary["steady"].items()}
-        else:
-            params = dict(task["params"])
-        res["theory"], res["theory_errors"] = theory_columns(specs, params)
-        res["theory_specs"] = [t.to_dict() for t in specs]
-    except Exception as exc:   # a bad point is recorded and the sweep goes on
-        res["status"] = "failed"
-        res["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ")
-        if "daemonic processes" in str(exc):
-            res["error"] += (" (Dask workers must run with distributed.worker.daemon = False "
-                             "for scenes with replicas > 1; docs/sweeps.md)")
-        res["traceback"] = traceback.format_exc()
-    res["wall_time_s"] = time.perf_counter() - t0
-    return res
-
-
 # --------------------------------------------------------------------------- rows and table
 def make_row(sweep, point, res: dict) -> dict:
     """The tidy row of one point: axis values, key, seed, status, DSMC and theory columns."""
     row = {}
     for k, v in point.values.items():
-        row[_column(sweep, k)] = json.dumps(v) if isinstance(v, (list, dict)) else v
+        row[sweep.column(k)] = json.dumps(v) if isinstance(v, (list, dict)) else v
     row.update(point=point.label, seed=point.seed, hash=point.hash[:12],
                status=res["status"], error=res.get("error", ""))
     for obs, st in sorted(res.get("steady", {}).items()):
@@ -122,11 +69,6 @@ def make_row(sweep, point, res: dict) -> dict:
         row[spec.column] = res.get("theory", {}).get(spec.column, math.nan)
     row["wall_time_s"] = round(float(res.get("wall_time_s", math.nan)), 3)
     return row
-
-
-def _column(sweep, key: str) -> str:
-    leaf = key.split(".")[-1]
-    return leaf if [k.split(".")[-1] for k in sweep.axis_keys].count(leaf) == 1 else key
 
 
 def write_table(rows: list[dict], out: Path):
@@ -302,10 +244,6 @@ def _execute(tasks: dict, workers, scheduler, serial):
         for index, task in tasks.items():
             yield index, run_point(task)
     elif scheduler is None:
-        from kinetics_sym.sweep.executors import run_local
-
         yield from run_local(tasks, workers)
     else:
-        from kinetics_sym.sweep.executors import run_dask
-
         yield from run_dask(tasks, workers, scheduler)

@@ -108,6 +108,11 @@ class Sweep:
     def axis_keys(self) -> list[str]:
         return [k for ax in self.axes for k in ax.keys]
 
+    def column(self, key: str) -> str:
+        """Table column of an axis key: its last part, or the whole key where that clashes."""
+        leaf = key.split(".")[-1]
+        return leaf if [k.split(".")[-1] for k in self.axis_keys].count(leaf) == 1 else key
+
     def points(self) -> list[Point]:
         """Expand the axes (product or zip) into validated :class:`Point` records."""
         return _expand(self)
