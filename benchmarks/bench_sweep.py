@@ -8,9 +8,11 @@ Markdown tables for docs/benchmarks.md.
    then with 1, 2 and 4 local worker processes (``concurrent.futures``). Each configuration is
    repeated and the median wall time taken; repetitions are interleaved (baseline, 1, 2, 4,
    baseline, ...) so that every ratio is measured under the same machine load.
-2. Dask overhead: the same 16 points made trivial (N = 200, s = 1) run with 2 local workers and
-   on a dask LocalCluster of 2 workers. The cluster's start-up and shut-down are timed apart;
-   overhead per point = (Dask wall - start-up - local wall) / 16.
+2. Dask overhead: the same grid made trivial (N = 200, s = 1; 16 and 64 points) run with 2
+   local workers and on a dask LocalCluster of 2 workers. The cost per point of each executor is
+   the slope (wall(64) - wall(16)) / 48, so the fixed start-up drops out; the overhead per point
+   is the difference of the slopes, and the fixed extra cost of Dask the difference of the
+   intercepts.
 
 The 1-minute load average is printed with each table (the machine may be shared).
 """
@@ -29,8 +31,9 @@ from kinetics_sym.sweep import parse_sweep, run_sweep
 __all__ = ["sixteen_points", "time_sweep", "main"]
 
 
-def sixteen_points(N: int = 20000, s: float = 20.0) -> dict:
-    """The benchmark sweep: HD, alpha in {0.6, 0.7, 0.8, 0.9} x beta in {-0.2, 0, 0.3, 0.6}."""
+def sixteen_points(N: int = 20000, s: float = 20.0, side: int = 4) -> dict:
+    """The benchmark sweep: HD, alpha in [0.6, 0.9] x beta in [-0.2, 0.6], ``side`` values each
+    (4 x 4 = 16 points by default)."""
     return {"sweep": {"name": "bench16", "seed": 1, "replicas": 1},
             "scene": {"particles": {"dims": "HD", "kappa": 0.5},
                       "initial": {"type": "maxwellian", "T": 1.0,
@@ -38,8 +41,8 @@ def sixteen_points(N: int = 20000, s: float = 20.0) -> dict:
                       "run": {"N": N, "collisions_per_particle": s},
                       "observables": {"record": ["T", "theta", "a20", "a02", "a11"],
                                       "every": s / 10, "steady_from": s / 2}},
-            "axes": [{"key": "collisions.alpha", "values": [0.6, 0.7, 0.8, 0.9]},
-                     {"key": "collisions.beta", "values": [-0.2, 0.0, 0.3, 0.6]}],
+            "axes": [{"key": "collisions.alpha", "linspace": [0.6, 0.9, side]},
+                     {"key": "collisions.beta", "linspace": [-0.2, 0.6, side]}],
             "theory": [{"quantity": "theta_hcs", "approx": "ma"}]}
 
 
@@ -71,59 +74,67 @@ def bench_speedup(repeats: int, raw: dict) -> list[dict]:
              "speedup": base / statistics.median(t)} for name, t in times.items()]
 
 
-def bench_dask(repeats: int, raw: dict, workers: int = 2) -> dict | None:
+def bench_dask(repeats: int, workers: int = 2) -> dict | None:
+    """Per-point cost of trivial points, local processes vs a LocalCluster, from the slope
+    between a 16-point and a 64-point sweep (so that the start-up of either drops out)."""
     try:
-        from dask.distributed import Client, LocalCluster
+        import dask.distributed  # noqa: F401
     except ImportError:
         return None
-    starts, local, dask = [], [], []
+    small, large = sixteen_points(N=200, s=1.0), sixteen_points(N=200, s=1.0, side=8)
+    walls = {(ex, n): [] for ex in ("local", "dask") for n in (16, 64)}
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
-        client.close()
-        cluster.close()
-        starts.append(time.perf_counter() - t0)
-        local.append(time_sweep(raw, workers=workers))
-        dask.append(time_sweep(raw, workers=workers, scheduler="local"))
-    n = 16
-    s, lo, da = (statistics.median(x) for x in (starts, local, dask))
-    return {"startup_s": s, "local_s": lo, "dask_s": da, "per_point_local_ms": 1e3 * lo / n,
-            "per_point_dask_ms": 1e3 * (da - s) / n, "overhead_ms": 1e3 * (da - s - lo) / n}
+        for n, raw in ((16, small), (64, large)):
+            walls[("local", n)].append(time_sweep(raw, workers=workers))
+            walls[("dask", n)].append(time_sweep(raw, workers=workers, scheduler="local"))
+    med = {k: statistics.median(v) for k, v in walls.items()}
+    slope = {ex: (med[(ex, 64)] - med[(ex, 16)]) / 48 for ex in ("local", "dask")}
+    return {"walls": med, "per_point_local_ms": 1e3 * slope["local"],
+            "per_point_dask_ms": 1e3 * slope["dask"],
+            "overhead_ms": 1e3 * (slope["dask"] - slope["local"]),
+            "startup_s": med[("dask", 16)] - 16 * slope["dask"]
+            - (med[("local", 16)] - 16 * slope["local"])}
+
+
+def _print_speedup(rows, raw, repeats) -> None:
+    print(f"\n16-point sweep (N = {raw['scene']['run']['N']}, s = "
+          f"{raw['scene']['run']['collisions_per_particle']:g}, 1 replica), median of {repeats}"
+          f"; load average after: {_load()}\n")
+    print("| configuration | wall time (s) | speed-up vs one process | runs (s) |")
+    print("|---|---:|---:|---|")
+    for r in rows:
+        runs = ", ".join(f"{t:.1f}" for t in r["runs"])
+        print(f"| {r['config']} | {r['median_s']:.2f} | {r['speedup']:.2f} | {runs} |")
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller points, one repeat")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--dask-only", action="store_true", help="only the Dask overhead")
     args = parser.parse_args(argv)
     repeats = 1 if args.quick else args.repeats
     raw = sixteen_points(N=4000, s=5.0) if args.quick else sixteen_points()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}; load average before: {_load()}")
-    rows = bench_speedup(repeats, raw)
-    print(f"\n16-point sweep (N = {raw['scene']['run']['N']}, s = "
-          f"{raw['scene']['run']['collisions_per_particle']:g}, 1 replica), median of {repeats}"
-          f"; load average after: {_load()}\n")
-    print("| configuration | wall time (s) | speed-up vs one process |")
-    print("|---|---:|---:|")
-    for r in rows:
-        print(f"| {r['config']} | {r['median_s']:.2f} | {r['speedup']:.2f} |")
-    d = bench_dask(repeats, sixteen_points(N=200, s=1.0))
+    rows = [] if args.dask_only else bench_speedup(repeats, raw)
+    if rows:
+        _print_speedup(rows, raw, repeats)
+    d = bench_dask(repeats)
     if d is None:
         print("\n(dask.distributed not installed: no Dask overhead measured)")
         return 0
-    print(f"\nDask overhead: 16 trivial points (N = 200, s = 1), 2 workers, median of {repeats}; "
+    w = d["walls"]
+    print(f"\nDask overhead: trivial points (N = 200, s = 1), 2 workers, median of {repeats}; "
           f"load average after: {_load()}\n")
-    print("| | value |")
-    print("|---|---:|")
-    print(f"| LocalCluster start + stop (s) | {d['startup_s']:.2f} |")
-    print(f"| local processes: sweep wall (s) | {d['local_s']:.2f} |")
-    print(f"| Dask LocalCluster: sweep wall incl. start-up (s) | {d['dask_s']:.2f} |")
-    print(f"| per point, local processes (ms) | {d['per_point_local_ms']:.0f} |")
-    print(f"| per point, Dask without start-up (ms) | {d['per_point_dask_ms']:.0f} |")
-    print(f"| Dask overhead per point vs local (ms) | {d['overhead_ms']:.0f} |")
+    print("| | local processes | Dask LocalCluster |")
+    print("|---|---:|---:|")
+    print(f"| 16 points: sweep wall (s) | {w[('local', 16)]:.2f} | {w[('dask', 16)]:.2f} |")
+    print(f"| 64 points: sweep wall (s) | {w[('local', 64)]:.2f} | {w[('dask', 64)]:.2f} |")
+    print(f"| per point (slope 16 -> 64, ms) | {d['per_point_local_ms']:.0f} | "
+          f"{d['per_point_dask_ms']:.0f} |")
+    print(f"\nDask overhead per point vs local: {d['overhead_ms']:.0f} ms; extra fixed cost "
+          f"(cluster start-up and shut-down): {d['startup_s']:.1f} s")
     return 0
 
 

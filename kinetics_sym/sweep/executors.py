@@ -6,6 +6,7 @@ local pool and the Dask scheduler decide where and when each point runs.
 """
 from __future__ import annotations
 
+import logging
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -65,8 +66,8 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
     """Run ``tasks`` on dask.distributed: a new ``LocalCluster`` (``scheduler="local"``) or
     the scheduler at the address ``scheduler`` (``tcp://host:8786``).
 
-    Each point is one ``client.submit(point.run_point, task, pure=False)``; results come back through
-    the scheduler as they finish (``as_completed``). A worker that dies is handled by Dask
+    Each point is one ``client.submit(point.run_point, task, pure=False)``; results come
+    back through the scheduler as they finish (``as_completed``). A worker that dies is handled by Dask
     (the task is moved to another worker, up to ``distributed.scheduler.allowed-failures``
     times); a point that still fails is recorded as failed.
     """
@@ -82,7 +83,8 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
         if scheduler == "local":
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1,
                                    threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address=None,
+                                   silence_logs=logging.CRITICAL)   # shutdown chatter
             client = Client(cluster)
         else:
             try:

@@ -381,8 +381,12 @@ def _scene_theory(scene: dict, quantity: str, approx: str, label: str) -> float:
     from kinetics_sym.dsmc import parse_scene
     from kinetics_sym.sweep.theory import scene_params, theory_value
 
-    probe = copy.deepcopy(scene)
-    probe.get("initial", {}).pop("theta", None)   # the value being computed is not yet known
+    def strip(d):   # the values still to be computed are not known yet: leave them out
+        if not isinstance(d, dict):
+            return d
+        return {k: strip(v) for k, v in d.items() if not (isinstance(v, dict) and "evaluate" in v)}
+
+    probe = strip(scene)
     try:
         params = scene_params(parse_scene(probe))
         value = theory_value(quantity, approx, params, {})
