@@ -67,9 +67,9 @@ def run_dask(tasks: dict, workers: int | None, scheduler: str):
     the scheduler at the address ``scheduler`` (``tcp://host:8786``).
 
     Each point is one ``client.submit(point.run_point, task, pure=False)``; results come
-    back through the scheduler as they finish (``as_completed``). A worker that dies is handled by Dask
-    (the task is moved to another worker, up to ``distributed.scheduler.allowed-failures``
-    times); a point that still fails is recorded as failed.
+    back through the scheduler as they finish (``as_completed``). A worker that dies is
+    handled by Dask (the task moves to another worker, up to
+    ``distributed.scheduler.allowed-failures`` times); a point that still fails is recorded.
     """
     try:
         import dask
