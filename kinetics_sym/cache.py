@@ -1,21 +1,33 @@
 """On-disk cache of derived SymPy expressions, stored as ``srepr`` text (never pickle).
 
 The key hashes the function name, its canonical arguments, the package and SymPy versions and the
-source of the module that defines the function (FFCx signatures / Devito's Signer). Writes are
-atomic (temporary file, then rename); a corrupt entry is recomputed. ``KINETICS_SYM_CACHE_DIR``
-overrides the location; :func:`clear_cache` empties it.
+sources of every derivation module the function depends on (FFCx signatures / Devito's Signer):
+the module that defines it and the transitive closure of the modules of :data:`KEY_PACKAGES`
+(``kinetics_sym.derive.*``, ``kinetics_sym.symbols``, ``kinetics_sym.model``) that it imports,
+read from the import statements of their source (:func:`dependency_closure`; imports inside
+functions count too). So a derivation split over several modules is recomputed when any of them
+changes, and only then. Modules imported dynamically (``importlib.import_module`` with a
+computed name) are not seen: derivation modules import each other by name.
+
+Writes are atomic (temporary file, then rename); a corrupt entry is recomputed.
+``KINETICS_SYM_CACHE_DIR`` overrides the location; :func:`clear_cache` empties it.
 """
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
-import inspect
+import importlib.util
 import os
 import sys
 import tempfile
 from pathlib import Path
 
-__all__ = ["cache_dir", "disk_cached", "clear_cache", "source_hash"]
+__all__ = ["cache_dir", "disk_cached", "clear_cache", "source_hash", "dependency_closure",
+           "dependency_hash", "KEY_PACKAGES"]
+
+#: Packages / modules whose sources enter the cache key of the functions that depend on them.
+KEY_PACKAGES = ("kinetics_sym.derive", "kinetics_sym.symbols", "kinetics_sym.model")
 
 _DEFAULT = Path.home() / ".cache" / "kinetics_sym"
 
@@ -36,11 +48,100 @@ def clear_cache() -> int:
     return n
 
 
+def _in_key_packages(name: str) -> bool:
+    return any(name == p or name.startswith(p + ".") for p in KEY_PACKAGES)
+
+
+@functools.lru_cache(maxsize=None)
+def _module_file(name: str) -> Path | None:
+    """The source file of module ``name``, found on disk without importing it (only its
+    top-level package is imported); ``None`` for names that are not modules."""
+    top, *rest = name.split(".")
+    try:
+        spec = importlib.util.find_spec(top)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None:
+        return None
+    if not rest:
+        return Path(spec.origin) if spec.origin and spec.origin.endswith(".py") else None
+    if not spec.submodule_search_locations:
+        return None
+    path = Path(next(iter(spec.submodule_search_locations)))
+    for i, part in enumerate(rest):
+        if i == len(rest) - 1 and (path / f"{part}.py").is_file():
+            return path / f"{part}.py"
+        path = path / part
+        if not (path / "__init__.py").is_file():
+            return None
+    return path / "__init__.py"
+
+
+def _source_path(module_name: str) -> Path | None:
+    """The ``.py`` file of a module (also for ``__main__`` and already imported modules)."""
+    origin = getattr(sys.modules.get(module_name), "__file__", None)
+    if origin and origin.endswith(".py"):
+        return Path(origin)
+    return _module_file(module_name)
+
+
 @functools.lru_cache(maxsize=None)
 def source_hash(module_name: str) -> str:
-    """SHA-256 of a module's source text (part of every cache key of that module)."""
-    src = inspect.getsource(sys.modules[module_name])
-    return hashlib.sha256(src.encode()).hexdigest()
+    """SHA-256 of a module's source text (read from its file)."""
+    path = _source_path(module_name)
+    if path is None:
+        raise ValueError(f"module_name={module_name!r} has no Python source file")
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@functools.lru_cache(maxsize=None)
+def _imports(module_name: str) -> frozenset:
+    """Absolute names of the modules imported anywhere in a module's source."""
+    path = _source_path(module_name)
+    package = module_name if path is not None and path.name == "__init__.py" else \
+        module_name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_bytes()) if path else ast.Module(body=[])):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")[:len(package.split(".")) - node.level + 1]
+                base = ".".join(parts + ([node.module] if node.module else []))
+            found.add(base)
+            # ``from pkg import mod`` imports the module pkg.mod
+            found.update(f"{base}.{alias.name}" for alias in node.names)
+    return frozenset(n for n in found if _in_key_packages(n) and _module_file(n) is not None)
+
+
+@functools.lru_cache(maxsize=None)
+def dependency_closure(module_name: str) -> tuple[str, ...]:
+    """``module_name`` and every :data:`KEY_PACKAGES` module it imports, transitively (sorted).
+
+    >>> "kinetics_sym.derive.gaussian" in dependency_closure("kinetics_sym.derive.production")
+    True
+    """
+    seen, todo = {module_name}, [module_name]
+    while todo:
+        for dep in _imports(todo.pop()):
+            if dep not in seen:
+                seen.add(dep)
+                todo.append(dep)
+    return tuple(sorted(seen))
+
+
+@functools.lru_cache(maxsize=None)
+def dependency_hash(module_name: str) -> str:
+    """SHA-256 over the sources of :func:`dependency_closure` (part of every cache key)."""
+    text = "\n".join(f"{name} {source_hash(name)}" for name in dependency_closure(module_name))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _forget_sources() -> None:
+    """Drop the memoised source hashes and import graphs (after sources changed in-process)."""
+    for f in (_module_file, source_hash, _imports, dependency_closure, dependency_hash):
+        f.cache_clear()
 
 
 def _key(func, args, kwargs) -> str:
@@ -49,7 +150,7 @@ def _key(func, args, kwargs) -> str:
     from kinetics_sym import __version__
 
     parts = [func.__module__, func.__qualname__, repr(args), repr(sorted(kwargs.items())),
-             __version__, sympy.__version__, source_hash(func.__module__)]
+             __version__, sympy.__version__, dependency_hash(func.__module__)]
     return hashlib.sha256("\x1f".join(parts).encode()).hexdigest()[:32]
 
 

@@ -37,9 +37,10 @@ def test_spin_correlation_moments_sphere_routes(pqr):
 @pytest.mark.parametrize("psi_mono", [(1, 1, 2), (2, 1, 0), (0, 2, 2), (1, 0, 1), (0, 0, 0)])
 def test_reduced_hs_path_is_identical_to_the_full_expansion(psi_mono):
     """Centre-of-mass velocities averaged out first: the same expression, node for node."""
-    from kinetics_sym.derive.moments import _expanded_integral, _reduced_hs_integral
+    from kinetics_sym.derive.moments import _expanded_integral
+    from kinetics_sym.derive.moments_reduced_hs import reduced_hs_integral
 
-    reduced = _reduced_hs_integral(psi_mono)
+    reduced = reduced_hs_integral(psi_mono)
     assert sp.srepr(reduced) == sp.srepr(_expanded_integral("HS", psi_mono, (0, 0, 0),
                                                             (0, 0, 0), False))
 
@@ -48,9 +49,10 @@ def test_reduced_hs_path_is_identical_to_the_full_expansion(psi_mono):
 @pytest.mark.parametrize("psi_mono", [(2, 2, 2), (3, 1, 2)])
 def test_high_order_reduced_hs_moments_equal_the_full_expansion(psi_mono):
     """mu_44^(2), mu_62^(2): once in MOMENT_SKIP; the full expansion takes ~1-3 min, 0.5-1 GB."""
-    from kinetics_sym.derive.moments import _expanded_integral, _reduced_hs_integral
+    from kinetics_sym.derive.moments import _expanded_integral
+    from kinetics_sym.derive.moments_reduced_hs import reduced_hs_integral
 
-    assert sp.srepr(_reduced_hs_integral(psi_mono)) == sp.srepr(
+    assert sp.srepr(reduced_hs_integral(psi_mono)) == sp.srepr(
         _expanded_integral("HS", psi_mono, (0, 0, 0), (0, 0, 0), False))
 
 
