@@ -1,13 +1,18 @@
-"""Benchmark of the symbolic pipeline (issue 2 item 7): cold regeneration and warm tables.
+"""Benchmark of the symbolic pipeline: cold regeneration, cold and warm tables, the golden test.
 
-* cold: ``python derivations/all.py`` in a subprocess with a fresh, empty
+* cold regeneration: ``python derivations/all.py`` in a subprocess with a fresh, empty
   ``KINETICS_SYM_CACHE_DIR`` (every derivation, all generated modules and tables), output
-  directed to temporary directories so the checkout is untouched;
-* warm: ``kinetics-sym tables`` (subprocess, warm cache), median of several runs;
-* baseline: ``python -c "import sympy"``, so the ratio warm/baseline is machine-independent.
+  directed to temporary directories so the checkout is untouched; the per-topic totals it
+  prints are recorded too (the stage timings that ``tables/metadata.json`` no longer holds);
+* cold tables: ``kinetics-sym tables`` (every topic) with another empty cache;
+* warm tables: ``kinetics-sym tables`` with the warm cache, median of several runs, over a copy
+  of the committed ``tables/`` (each run must write nothing);
+* golden test (``--golden``): ``pytest tests/test_golden_generated.py`` with an empty cache, as
+  in CI;
+* baseline: ``python -c "import sympy"``, so the ratios are machine-independent.
 
 Writes the ``## Symbolic derivation`` section of ``docs/benchmarks.md`` (other sections are
-kept). Usage: python benchmarks/bench_derivation.py [--warm-runs 5] [--skip-cold]
+kept). Usage: python benchmarks/bench_derivation.py [--warm-runs 5] [--skip-cold] [--golden]
 """
 from __future__ import annotations
 
@@ -29,70 +34,91 @@ SECTION = "## Symbolic derivation"
 TARGETS = {"cold": 300.0, "warm": 10.0}
 
 
-def _timed(cmd: list[str], env: dict) -> float:
+def _timed(cmd: list[str], env: dict) -> tuple[float, str]:
     start = time.perf_counter()
-    subprocess.run(cmd, env=env, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - start
+    res = subprocess.run(cmd, env=env, cwd=ROOT, check=True, stdout=subprocess.PIPE,
+                         text=True)
+    return time.perf_counter() - start, res.stdout
 
 
 def _tables_cmd(out: str) -> list[str]:
     exe = shutil.which("kinetics-sym")
     base = [exe] if exe else [sys.executable, "-m", "kinetics_sym.cli.main"]
-    return base + ["tables", "--out", out]
+    return base + ["tables", "--out", out, "--quiet"]
 
 
-def measure(warm_runs: int, skip_cold: bool, cold_topics: list[str] | None = None) -> dict:
-    results = {}
+def measure(warm_runs: int, skip_cold: bool, golden: bool) -> dict:
+    results: dict = {}
     with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, KINETICS_SYM_CACHE_DIR=str(Path(tmp) / "cache"))
-        out_tables, out_gen = str(Path(tmp) / "tables"), str(Path(tmp) / "generated")
+        tmp = Path(tmp)
+        env = dict(os.environ, KINETICS_SYM_CACHE_DIR=str(tmp / "cache"), KINETICS_SYM_QUIET="1")
         if not skip_cold:
-            cmd = [sys.executable, "derivations/all.py", "--tables-dir", out_tables,
-                   "--generated-dir", out_gen]
-            results["cold"] = _timed(cmd + (["--topics", *cold_topics] if cold_topics else []),
-                                     env)
-            results["cold_topics"] = cold_topics or ["all"]
+            cmd = [sys.executable, "derivations/all.py", "--quiet", "--tables-dir",
+                   str(tmp / "all_tables"), "--generated-dir", str(tmp / "all_generated")]
+            results["cold"], out = _timed(cmd, env)
+            results["cold_topics"] = {m.group(1): float(m.group(2)) for m in re.finditer(
+                r"^\s*(\w+)\s+([\d.]+) s  total$", out, re.M)}
+            cold_env = dict(env, KINETICS_SYM_CACHE_DIR=str(tmp / "cache_tables"))
+            results["cold_tables"], _ = _timed(_tables_cmd(str(tmp / "cold_tables")), cold_env)
         else:
-            env = dict(os.environ)  # warm: the user's cache
-        _timed(_tables_cmd(out_tables), env)  # make sure the cache is warm
-        warm = [_timed(_tables_cmd(out_tables), env) for _ in range(warm_runs)]
+            env = dict(os.environ, KINETICS_SYM_QUIET="1")  # warm: the user's cache
+        warm_dir = tmp / "warm_tables"
+        shutil.copytree(ROOT / "tables", warm_dir)
+        _timed(_tables_cmd(str(warm_dir)), env)  # make sure the cache is warm
+        warm = []
+        for _ in range(warm_runs):
+            seconds, out = _timed(_tables_cmd(str(warm_dir)), env)
+            warm.append(seconds)
+            results.setdefault("warm_changed", set()).update(
+                re.findall(r"^\s+wrote (.+)$", out, re.M))
         results["warm"] = statistics.median(warm)
         results["warm_runs"] = warm
+        if golden:
+            genv = dict(env, KINETICS_SYM_CACHE_DIR=str(tmp / "cache_golden"))
+            cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                   "tests/test_golden_generated.py"]
+            results["golden"], _ = _timed(cmd, genv)
         results["baseline"] = statistics.median(
-            _timed([sys.executable, "-c", "import sympy"], env) for _ in range(3))
+            _timed([sys.executable, "-c", "import sympy"], env)[0] for _ in range(3))
     return results
 
 
 def render(results: dict) -> str:
     import sympy
 
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     lines = [SECTION, "",
              f"Measured {time.strftime('%Y-%m-%d')} by `benchmarks/bench_derivation.py` on "
              f"{platform.platform()}, {platform.processor() or platform.machine()}, "
              f"{os.cpu_count()} CPUs, Python {platform.python_version()}, "
-             f"SymPy {sympy.__version__}.", "",
+             f"SymPy {sympy.__version__}; load average {load:.1f} at the end of the run "
+             "(shared machine: compare the ratios, not the seconds).", "",
              "| measurement | seconds | target | ratio to `import sympy` |",
              "|---|---:|---:|---:|"]
     base = results["baseline"]
     if "cold" in results:
-        lines.append(f"| cold regeneration, topics {', '.join(results['cold_topics'])} "
-                     "(`derivations/all.py`, empty cache) "
+        lines.append("| cold regeneration, every topic (`derivations/all.py`, empty cache) "
                      f"| {results['cold']:.1f} | < {TARGETS['cold']:.0f} | "
                      f"{results['cold'] / base:.0f}x |")
-    lines.append(f"| warm `kinetics-sym tables` (median of {len(results['warm_runs'])}) | "
-                 f"{results['warm']:.2f} | < {TARGETS['warm']:.0f} | "
-                 f"{results['warm'] / base:.1f}x |")
+        for topic, seconds in results["cold_topics"].items():
+            lines.append(f"| &nbsp;&nbsp;topic `{topic}` (in-process total) | {seconds:.1f} | | "
+                         f"{seconds / base:.0f}x |")
+        lines.append("| cold `kinetics-sym tables`, every topic (empty cache) | "
+                     f"{results['cold_tables']:.1f} | | {results['cold_tables'] / base:.0f}x |")
+    lines.append(f"| warm `kinetics-sym tables`, every topic (median of "
+                 f"{len(results['warm_runs'])}) | {results['warm']:.2f} | "
+                 f"< {TARGETS['warm']:.0f} | {results['warm'] / base:.1f}x |")
+    if "golden" in results:
+        lines.append("| `pytest tests/test_golden_generated.py`, empty cache (as in CI) | "
+                     f"{results['golden']:.1f} | | {results['golden'] / base:.0f}x |")
     lines.append(f"| baseline `python -c \"import sympy\"` | {base:.2f} | | 1x |")
-    from kinetics_sym.pipeline.moments import MOMENT_SKIP
-
-    skipped = sorted(o for orders in MOMENT_SKIP.values() for o in orders)
-    lines += ["", "Per-stage timings and expression sizes (`sp.count_ops`) of the last run are "
-              "in `tables/metadata.json`."]
-    if skipped:
-        lines += ["", "The moments topic excludes `pipeline.moments.MOMENT_SKIP` (HS (p, q, r) = "
-                  + ", ".join(f"({p}, {q}, {r})" for p, q, r in skipped)
-                  + "): each of those takes minutes and GBs to derive with the current engine "
-                  "(interrupted after > 10 min under load), so they are not generated yet."]
+    changed = sorted(results.get("warm_changed", ()))
+    lines += ["", "Warm runs over a copy of the committed `tables/` wrote "
+              + (f"{len(changed)} file(s): {', '.join(changed)}." if changed else
+                 "no file (byte-identical regeneration)."),
+              "Per-stage timings are printed by `python derivations/<topic>.py`; the committed "
+              "`tables/metadata.json` holds only deterministic content (versions, file hashes, "
+              "operation counts)."]
     lines.append("")
     return "\n".join(lines)
 
@@ -110,10 +136,10 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--warm-runs", type=int, default=5)
     parser.add_argument("--skip-cold", action="store_true")
-    parser.add_argument("--cold-topics", nargs="+", default=None,
-                        help="restrict the cold run to these topics (default: all)")
+    parser.add_argument("--golden", action="store_true",
+                        help="also time the golden test with an empty cache (as in CI)")
     args = parser.parse_args(argv)
-    results = measure(args.warm_runs, args.skip_cold, args.cold_topics)
+    results = measure(args.warm_runs, args.skip_cold, args.golden)
     text = render(results)
     write_section(text)
     print(text)

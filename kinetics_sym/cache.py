@@ -144,13 +144,17 @@ def _forget_sources() -> None:
         f.cache_clear()
 
 
+def _package_version() -> str:
+    """``kinetics_sym.__version__``, read without an import edge back to the package (its
+    ``__init__`` sets it before importing any submodule, so it is always there)."""
+    return sys.modules[__name__.rpartition(".")[0]].__version__
+
+
 def _key(func, args, kwargs) -> str:
     import sympy
 
-    from kinetics_sym import __version__
-
     parts = [func.__module__, func.__qualname__, repr(args), repr(sorted(kwargs.items())),
-             __version__, sympy.__version__, dependency_hash(func.__module__)]
+             _package_version(), sympy.__version__, dependency_hash(func.__module__)]
     return hashlib.sha256("\x1f".join(parts).encode()).hexdigest()[:32]
 
 

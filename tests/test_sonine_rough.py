@@ -146,13 +146,6 @@ def test_cli_eval_and_evolve():
     assert res.returncode == 2 and "a00_1" in res.stderr
 
 
-def test_sonine_module_is_byte_reproducible():
-    from kinetics_sym.pipeline import GENERATED_DIR, build_generated
-
-    committed = (GENERATED_DIR / "sonine_hcs.py").read_text()
-    assert build_generated(["sonine"])["sonine_hcs.py"] == committed
-
-
 _ = np
 
 

@@ -224,20 +224,6 @@ def test_cli_eval_and_latex(capsys):
     assert "mu_{02}" in capsys.readouterr().out
 
 
-def test_generated_and_tables_byte_reproducible():
-    import re
-
-    from kinetics_sym.pipeline import GENERATED_DIR, REPO_TABLES_DIR, build_generated, \
-        build_tables
-
-    committed = (GENERATED_DIR / "tails.py").read_text()
-    if re.search(r"^SymPy version: (\S+)$", committed, re.M).group(1) != sp.__version__:
-        pytest.skip("generated with another SymPy")
-    assert build_generated(["tails"])["tails.py"] == committed
-    for name, text in build_tables(["tails"]).items():
-        assert text == (REPO_TABLES_DIR / name).read_text(), name
-
-
 # --------------------------------------------------------------------------- DSMC
 def _w_slope(dims, a, b, N, replicas, s_max, s_from, window, seed=1, tmp=None):
     import sys

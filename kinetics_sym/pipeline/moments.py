@@ -11,6 +11,7 @@ through the disk cache; code generation is then sequential and deterministic.
 from __future__ import annotations
 
 import os
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from kinetics_sym.codegen import generate_module
@@ -42,12 +43,13 @@ def _moment_job(order: tuple) -> None:
     moments.collisional_moment(p, q, r, dims)
 
 
-def prefetch_moments(jobs: int | None = None, quiet: bool | None = None) -> int:
+def prefetch_moments(jobs: int | None = None, quiet: bool | None = None, bar=None) -> int:
     """Fill the disk cache with every generated moment using ``jobs`` worker processes.
 
     Results travel through the on-disk cache, so the main process then only loads ``srepr``
-    text. Largest orders are submitted first; a progress display counts finished orders. No-op
-    (returns 0) for ``jobs <= 1`` or without disk cache; otherwise returns the number of orders.
+    text. Largest orders are submitted first. Progress: the postfix of ``bar`` (the pipeline's
+    display) counts finished orders, or a display of its own without ``bar``. No-op (returns 0)
+    for ``jobs <= 1`` or without disk cache; otherwise returns the number of orders.
     """
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
     if jobs <= 1 or os.environ.get("KINETICS_SYM_NO_DISK_CACHE"):
@@ -55,12 +57,23 @@ def prefetch_moments(jobs: int | None = None, quiet: bool | None = None) -> int:
     orders = [(p, q, r, d) for d in NUMERIC_DIMS for p, q, r in moment_orders(d)
               if r % 2 == 0 and not (d == "HD" and r)]
     orders.sort(key=lambda o: (o[3] == "HS", o[0] + o[1] + 2 * o[2]), reverse=True)
-    with ProcessPoolExecutor(max_workers=jobs) as pool, \
-            progress(total=len(orders), desc="moments (parallel)", unit="moment",
-                     quiet=quiet, leave=False) as bar:
-        for future in as_completed([pool.submit(_moment_job, o) for o in orders]):
+    own, shown = bar is None, time.monotonic()
+    if own:
+        bar = progress(total=len(orders), desc="moments (parallel)", unit="moment", quiet=quiet)
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for done, future in enumerate(as_completed([pool.submit(_moment_job, o)
+                                                    for o in orders]), 1):
             future.result()
-            bar.update(1)
+            if own:
+                bar.update(1)
+            else:
+                bar.set_postfix_str(f"moments: prefetch {done}/{len(orders)} (parallel)",
+                                    refresh=False)
+                if time.monotonic() - shown >= bar.mininterval:   # as sparse as the display
+                    bar.refresh()
+                    shown = time.monotonic()
+    if own:
+        bar.close()
     return len(orders)
 
 
@@ -81,7 +94,8 @@ def _moment_module(stages: Stages, dims: str) -> str:
 def build_generated(stages: Stages) -> dict[str, str]:
     """``moments_ma_hd.py`` and ``moments_ma_hs.py`` (cold: parallel prefetch first)."""
     quiet = stages.bar is None or stages.bar.disable
-    stages.run("derive.prefetch_moments[parallel]", prefetch_moments, None, quiet)
+    stages.run("derive.prefetch_moments[parallel]", prefetch_moments, None, quiet,
+               None if quiet else stages.bar)
     return {f"moments_ma_{dims.lower()}.py": _moment_module(stages, dims)
             for dims in NUMERIC_DIMS}
 

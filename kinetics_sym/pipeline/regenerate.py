@@ -158,7 +158,8 @@ def regenerate(topics: Iterable[str] | None = None, *, tables_dir: str | Path = 
             generated = topic.build_generated(stages) if with_generated else {}
             if generated:
                 changed += _write(generated_dir, generated)
-                _reload_generated(generated)
+                if generated_dir.resolve() == GENERATED_DIR:   # tables use the new code
+                    _reload_generated(generated)
             tables = topic.build_tables(stages)
             changed += _write(tables_dir, tables)
             if generated or tables:

@@ -44,7 +44,8 @@ class Stages:
         import sympy as sp
 
         if self.bar is not None:
-            self.bar.set_postfix_str(f"{self.prefix}: {stage}" if self.prefix else stage)
+            self.bar.set_postfix_str(f"{self.prefix}: {stage}" if self.prefix else stage,
+                                    refresh=False)
         start = time.perf_counter()
         value = func(*args, **kwargs)
         record = {"stage": stage, "seconds": time.perf_counter() - start}

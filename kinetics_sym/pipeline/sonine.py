@@ -17,6 +17,7 @@ by variant), both evaluated by the numeric layer.
 from __future__ import annotations
 
 import io
+import warnings
 
 from kinetics_sym.codegen import generate_module
 from kinetics_sym.derive import rough_sonine as rough
@@ -94,7 +95,9 @@ def build_tables(stages: Stages) -> dict[str, str]:
                                  h["max_re_eig"]))
         return rows
 
-    rows = stages.run("numeric.sonine_hcs_table", rough_rows)
+    with warnings.catch_warnings():   # the breakdown points are tabulated, and documented
+        warnings.simplefilter("ignore", ns.SonineBreakdownWarning)
+        rows = stages.run("numeric.sonine_hcs_table", rough_rows)
     csv = io.StringIO()
     csv.write("dims,kappa,alpha,beta,theta_ma,theta_sonine,a20,a02,a11,a00_1,max_re_eigenvalue\n")
     for r in rows:
