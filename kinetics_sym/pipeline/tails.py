@@ -81,7 +81,7 @@ def build_generated(stages: Stages) -> dict[str, str]:
 
 def _rows() -> list[tuple]:
     from kinetics_sym.numeric import evaluate
-    from kinetics_sym.numeric_tails import first_divergent_orders
+    from kinetics_sym.numeric.tails import first_divergent_orders
 
     rows = []
     for dims in ("HD", "HS"):
