@@ -23,8 +23,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-__all__ = ["cache_dir", "disk_cached", "clear_cache", "source_hash", "dependency_closure",
-           "dependency_hash", "KEY_PACKAGES"]
+__all__ = ["cache_dir", "disk_cached", "is_cached", "clear_cache", "source_hash",
+           "dependency_closure", "dependency_hash", "KEY_PACKAGES"]
 
 #: Packages / modules whose sources enter the cache key of the functions that depend on them.
 KEY_PACKAGES = ("kinetics_sym.derive", "kinetics_sym.symbols", "kinetics_sym.model")
@@ -158,6 +158,19 @@ def _key(func, args, kwargs) -> str:
     return hashlib.sha256("\x1f".join(parts).encode()).hexdigest()[:32]
 
 
+def _path(func, args, kwargs) -> Path:
+    return cache_dir() / f"{func.__name__}-{_key(func, args, kwargs)}.srepr"
+
+
+def is_cached(func, *args, **kwargs) -> bool:
+    """True if the result of the :func:`disk_cached` ``func(*args, **kwargs)`` is on disk.
+
+    Lets a caller skip work that only fills the cache (e.g. a parallel prefetch) when it is
+    already warm. The arguments must be passed exactly as the cached function receives them.
+    """
+    return _path(func.__wrapped__, args, kwargs).is_file()
+
+
 def disk_cached(func):
     """Decorator: memoise ``func`` in memory and on disk.
 
@@ -170,7 +183,7 @@ def disk_cached(func):
     def wrapper(*args, **kwargs):
         if os.environ.get("KINETICS_SYM_NO_DISK_CACHE"):
             return func(*args, **kwargs)
-        path = cache_dir() / f"{func.__name__}-{_key(func, args, kwargs)}.srepr"
+        path = _path(func, args, kwargs)
         if path.is_file():
             try:
                 return _load(path.read_text(), sp)

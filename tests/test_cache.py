@@ -76,7 +76,9 @@ def test_editing_a_dependency_changes_the_key_and_the_cached_value(fake_package)
                                                         "fakederive.b", "fakederive.c")
     f = _fresh_f()
     key = cache._key(f.__wrapped__, (3,), {})
+    assert not cache.is_cached(f, 3)
     assert f(3) == 3
+    assert cache.is_cached(f, 3) and not cache.is_cached(f, 4)
     entries = list((fake_package.parent / "cache").glob("f-*.srepr"))
     assert len(entries) == 1
     entries[0].write_text("expr\nInteger(42)")   # mark the stored entry
@@ -97,3 +99,16 @@ def test_editing_a_dependency_changes_the_key_and_the_cached_value(fake_package)
     f = _fresh_f()
     assert f(3) == sp.Integer(30)
     assert len(list((fake_package.parent / "cache").glob("f-*.srepr"))) == 3
+
+
+def test_is_moment_cached_sees_the_monomial_integral(tmp_path, monkeypatch):
+    from kinetics_sym.derive import moments
+    from kinetics_sym.derive.moments import collisional_moment, is_moment_cached
+
+    moments._basic_integral.cache_clear()   # results already in memory would skip the disk
+    monkeypatch.setenv("KINETICS_SYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINETICS_SYM_NO_DISK_CACHE", raising=False)
+    assert not is_moment_cached(2, 0, 0, "HD")
+    assert is_moment_cached(2, 2, 2, "HD") and is_moment_cached(2, 2, 1, "HS")  # vanish
+    collisional_moment(2, 0, 0, "HD")
+    assert is_moment_cached(2, 0, 0, "HD") and not is_moment_cached(4, 0, 0, "HD")

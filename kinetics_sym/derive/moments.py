@@ -33,7 +33,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from kinetics_sym.cache import disk_cached
+from kinetics_sym.cache import disk_cached, is_cached
 from kinetics_sym.derive.moments_explicit import (ExplicitSpace, explicit_expectation,
                                                   explicit_state)
 from kinetics_sym.derive.moments_general import (GeneralSpace, general_expectation,
@@ -41,7 +41,8 @@ from kinetics_sym.derive.moments_general import (GeneralSpace, general_expectati
 from kinetics_sym.derive.moments_reduced_hs import reduced_hs_integral
 from kinetics_sym.symbols import X, c_dot_w, c_sq, d_r, d_t, w_sq
 
-__all__ = ["ROUTES", "collisional_integral", "collisional_moment", "mean_spin_integral"]
+__all__ = ["ROUTES", "collisional_integral", "collisional_moment", "is_moment_cached",
+           "mean_spin_integral"]
 
 ROUTES = ("general", "HD", "HS", "HD-explicit", "HS-explicit")
 
@@ -157,6 +158,15 @@ def collisional_moment(p: int, q: int, r: int = 0, dims: str = "general", weight
     if (r + _cw_degree(weight1) + _cw_degree(weight2)) % 2:
         return sp.Integer(0)  # c.w is a pseudoscalar: odd total degree averages to zero
     return -collisional_integral(psi, dims, weight1, weight2)
+
+
+def is_moment_cached(p: int, q: int, r: int = 0, dims: str = "general") -> bool:
+    """True if :func:`collisional_moment` ``(p, q, r, dims)`` (no weights) needs no derivation:
+    its monomial integral is in the disk cache, or it vanishes by symmetry."""
+    if (dims.startswith("HD") and r > 0) or r % 2:
+        return True
+    return is_cached(_basic_integral, _check_route(dims), (p // 2, q // 2, r), (0, 0, 0),
+                     (0, 0, 0), False)
 
 
 def _cw_degree(weight) -> int:

@@ -47,15 +47,17 @@ def prefetch_moments(jobs: int | None = None, quiet: bool | None = None, bar=Non
     """Fill the disk cache with every generated moment using ``jobs`` worker processes.
 
     Results travel through the on-disk cache, so the main process then only loads ``srepr``
-    text. Largest orders are submitted first. Progress: the postfix of ``bar`` (the pipeline's
-    display) counts finished orders, or a display of its own without ``bar``. No-op (returns 0)
-    for ``jobs <= 1`` or without disk cache; otherwise returns the number of orders.
+    text. Orders already cached are skipped; the largest are submitted first. Progress: the postfix of ``bar`` (the pipeline's
+    display) counts finished orders, or a display of its own without ``bar``. Returns the number
+    of orders derived (0 for ``jobs <= 1``, without disk cache, or with a warm cache).
     """
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
     if jobs <= 1 or os.environ.get("KINETICS_SYM_NO_DISK_CACHE"):
         return 0
     orders = [(p, q, r, d) for d in NUMERIC_DIMS for p, q, r in moment_orders(d)
-              if r % 2 == 0 and not (d == "HD" and r)]
+              if not moments.is_moment_cached(p, q, r, d)]
+    if not orders:   # warm cache: nothing to prefetch
+        return 0
     orders.sort(key=lambda o: (o[3] == "HS", o[0] + o[1] + 2 * o[2]), reverse=True)
     own, shown = bar is None, time.monotonic()
     if own:

@@ -16,11 +16,21 @@ the benchmarks, never written to a committed file), and advances the progress di
 """
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 __all__ = ["Stages", "Topic", "TOPICS", "register_topic", "select_topics"]
+
+
+@functools.lru_cache(maxsize=4096)
+def _count_ops(expr) -> int:
+    """``sp.count_ops`` (memoised: a second regeneration in one process reuses the same
+    expressions, and counting a large moment costs about as much as loading it)."""
+    import sympy as sp
+
+    return int(sp.count_ops(expr))
 
 
 class Stages:
@@ -51,9 +61,9 @@ class Stages:
         record = {"stage": stage, "seconds": time.perf_counter() - start}
         if isinstance(value, dict) and value and all(isinstance(v, sp.Basic)
                                                      for v in value.values()):
-            record["count_ops"] = {k: int(sp.count_ops(v)) for k, v in value.items()}
+            record["count_ops"] = {k: _count_ops(v) for k, v in value.items()}
         elif isinstance(value, sp.Basic):
-            record["count_ops"] = int(sp.count_ops(value))
+            record["count_ops"] = _count_ops(value)
         self.records.append(record)
         if self.bar is not None:
             self.bar.update(1)
