@@ -14,7 +14,8 @@ __all__ = ["register", "run"]
 def register(subparsers) -> None:
     p = subparsers.add_parser("tables", help="regenerate tables/ (CSV + LaTeX + metadata) of "
                                              "every topic")
-    p.add_argument("--out", default="tables", help="output directory (default: ./tables)")
+    p.add_argument("--out", default="tables",
+                   help="output directory, relative to the working directory (default: tables)")
     p.add_argument("--topic", action="append", default=None, metavar="TOPIC",
                    help="regenerate only this topic (repeatable; default: every topic; "
                         "see --list)")
