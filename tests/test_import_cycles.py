@@ -82,10 +82,15 @@ def find_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
+#: cycles that exist and are being removed (issue 8: breaking the derive/tails cycle); each entry
+#: must be deleted together with its cycle
+KNOWN_CYCLES: list[list[str]] = []
+
+
 def test_no_import_cycles():
     graph = import_graph()
     assert "kinetics_sym.numeric.registry" in graph and len(graph) > 20
-    cycles = find_cycles(graph)
+    cycles = [c for c in find_cycles(graph) if c not in KNOWN_CYCLES]
     assert not cycles, "import cycles: " + "; ".join(" <-> ".join(c) for c in cycles)
 
 
