@@ -84,12 +84,7 @@ def find_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 #: cycles that exist and are being removed (issue 8: breaking the derive/tails cycle); each entry
 #: must be deleted together with its cycle
-KNOWN_CYCLES: list[list[str]] = [
-    # numeric.moments -> (lazy, on-demand) derive.moments -> cache -> the kinetics_sym package:
-    # gone once cache.py reads __version__ without importing kinetics_sym
-    ["kinetics_sym", "kinetics_sym.cache", "kinetics_sym.derive.moments", "kinetics_sym.numeric",
-     "kinetics_sym.numeric.moments"],
-]
+KNOWN_CYCLES: list[list[str]] = []
 
 
 def test_no_import_cycles():

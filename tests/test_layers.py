@@ -35,6 +35,11 @@ def _modules(sub: str) -> list[Path]:
     return sorted(target.rglob("*.py")) if target.is_dir() else [target.with_suffix(".py")]
 
 
+#: the one documented exception (docs/architecture.md): a moment outside the generated set is
+#: derived on demand, and its evaluator printed by the code generator (lazy imports only)
+ON_DEMAND = {"numeric/moments.py": {"codegen"}}
+
+
 @pytest.mark.parametrize("sub, forbidden", [
     ("derive", {"codegen", "generated", "numeric", "pipeline", "cli", "dsmc", "tables"}),
     ("codegen", {"generated", "numeric", "pipeline", "cli", "dsmc"}),
@@ -44,7 +49,8 @@ def _modules(sub: str) -> list[Path]:
 ])
 def test_lower_layers_do_not_import_upper_ones(sub, forbidden):
     for path in _modules(sub):
-        bad = {n for n in _imports(path) if _layer(n) in forbidden}
+        allowed = ON_DEMAND.get(path.relative_to(PACKAGE).as_posix(), set())
+        bad = {n for n in _imports(path) if _layer(n) in forbidden - allowed}
         assert not bad, f"{path.relative_to(PACKAGE)} imports {sorted(bad)}"
 
 

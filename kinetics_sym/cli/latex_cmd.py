@@ -29,7 +29,7 @@ def register(subparsers) -> None:
     p.add_argument("quantity", nargs="?", help=f"one of {', '.join(LATEX_QUANTITIES)}")
     p.add_argument("--dims", default="general", help="general (default), HD or HS")
     p.add_argument("--form", default="structured",
-                   help="structured (default: physical combinations) or expanded")
+                   help="structured (default; grouped in physical combinations) or expanded")
     p.add_argument("--op-counts", action="store_true",
                    help="print the operation-count table of docs/latex.md and exit")
     p.set_defaults(func=run)
