@@ -12,7 +12,7 @@ import sys
 __all__ = ["main", "build_parser"]
 
 #: subcommand modules (kinetics_sym.cli.<name>_cmd), each with register(subparsers)
-SUBCOMMANDS = ["eval", "moment", "latex", "tables", "dsmc", "evolve", "accuracy"]
+SUBCOMMANDS = ["eval", "moment", "latex", "tables", "dsmc", "evolve", "accuracy", "stability"]
 
 
 def build_parser() -> argparse.ArgumentParser:
