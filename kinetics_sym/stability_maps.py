@@ -29,7 +29,7 @@ import numpy as np
 from kinetics_sym.model import check_param, get_dims
 
 __all__ = ["LABELS", "KAPPAS", "ARTICLE8_POINTS", "CSV_ALPHAS", "CSV_BETAS", "tau_t",
-           "stability_map", "map_csv", "hur_fraction", "plot_maps"]
+           "stability_map", "map_grid", "map_csv", "hur_fraction", "plot_maps"]
 
 #: dominant-instability codes of :func:`stability_map`
 LABELS = {-1: "undefined", 0: "stable", 1: "vortex", 2: "cluster", 3: "highly_unstable"}
@@ -124,7 +124,7 @@ def map_csv() -> str:
     return buf.getvalue()
 
 
-def _grid(n: int):
+def map_grid(n: int):
     """alpha in [0, 1] (n points), beta in (-1, 1] (n points; beta = -1 has no HCS)."""
     if int(n) != n or n < 5:
         raise ValueError(f"grid={n!r} is not allowed; allowed: an integer >= 5")
@@ -134,7 +134,7 @@ def _grid(n: int):
 
 def hur_fraction(dims: str, kappa: float, n: int = 201) -> dict:
     """Fractions of the (alpha, beta) square (n x n grid) per dominant instability."""
-    alphas, betas = _grid(n)
+    alphas, betas = map_grid(n)
     dom = stability_map(dims, alphas[:, None], betas[None, :], kappa)["dominant"]
     return {LABELS[c]: float(np.mean(dom == c)) for c in (1, 2, 3)}
 
@@ -156,7 +156,7 @@ def plot_maps(dims: str, path, n: int = 161, kappas=None, quiet: bool | None = N
 
     d = get_dims(dims)
     kappas = KAPPAS[d.name] if kappas is None else tuple(kappas)
-    alphas, betas = _grid(n)
+    alphas, betas = map_grid(n)
     colours = ["#f2f2f2", "#4c72b0", "#dd8452", "#c44e52"]   # stable, vortex, cluster, HUR
     cmap = ListedColormap(colours)
     ncol = len(kappas)

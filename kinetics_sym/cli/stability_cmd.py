@@ -41,7 +41,7 @@ def run(args) -> int:
         grid = int(args.grid)
     except ValueError:
         raise ValueError(f"grid={args.grid!r} is not allowed; allowed: an integer >= 5") from None
-    sm._grid(grid)  # validates before any work
+    sm.map_grid(grid)  # validates before any work
     out_dir = _directory("out-dir", args.out_dir)
     tables_dir = _directory("tables-dir", args.tables_dir)
     for dims in args.dims or ("HD", "HS"):
