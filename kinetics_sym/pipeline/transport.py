@@ -83,8 +83,10 @@ def _fmt(x: float) -> str:
 
 
 def build_tables(stages: Stages) -> dict[str, str]:
-    """``transport_ma.csv`` (all coefficients) and ``transport_ma.tex`` (eta*, lambda*, mu*,
-    eta_b*)."""
+    """``transport_ma.csv`` (all coefficients), ``transport_ma.tex`` (eta*, lambda*, mu*,
+    eta_b*) and ``stability_maps.csv`` (:func:`kinetics_sym.stability_maps.map_csv`: critical
+    wave numbers and the dominant instability of the HCS over (alpha, beta); the figures come
+    from ``kinetics-sym stability-maps``)."""
     from kinetics_sym import numeric
 
     a = np.array(_ALPHAS)[:, None]
@@ -108,7 +110,11 @@ def build_tables(stages: Stages) -> dict[str, str]:
                 row += [_fmt(float(vals[n][i, j])) for n in TABLE_NAMES]
                 buf.write(",".join(row) + "\n")
         tex.append(_tex(dims, k, label, vals))
-    return {"transport_ma.csv": buf.getvalue(), "transport_ma.tex": "\n".join(tex)}
+    from kinetics_sym.stability_maps import map_csv
+
+    maps = stages.run("numeric.stability_maps", map_csv)
+    return {"transport_ma.csv": buf.getvalue(), "transport_ma.tex": "\n".join(tex),
+            "stability_maps.csv": maps}
 
 
 def _tex(dims, k, label, vals) -> str:
@@ -138,5 +144,5 @@ TOPIC = register_topic(Topic(
     build_generated=build_generated,
     build_tables=build_tables,
     generated=("transport_ma.py",),
-    tables=("transport_ma.csv", "transport_ma.tex"),
+    tables=("transport_ma.csv", "transport_ma.tex", "stability_maps.csv"),
 ))
