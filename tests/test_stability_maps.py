@@ -69,7 +69,9 @@ def test_fractions_and_kappa_range():
 
 
 def test_undefined_without_hcs():
-    with pytest.warns(RuntimeWarning):
+    from kinetics_sym.numeric import MissingValueWarning
+
+    with pytest.warns(MissingValueWarning, match="smooth particles"):
         m = stability_map("HD", np.array([0.5, 0.9]), np.array([-1.0, 0.0]), 0.5)
     assert [LABELS[int(c)] for c in m["dominant"]] == ["undefined", "vortex"]
 

@@ -13,7 +13,8 @@ import sympy as sp
 from kinetics_sym import numeric
 from kinetics_sym.derive.chapman_enskog import TRANSPORT_NAMES, transport_ma
 from kinetics_sym.derive.production import theta_hcs_ma
-from kinetics_sym.numeric.transport import COEFFICIENTS, RATES, NoHCSWarning
+from kinetics_sym.numeric import MissingValueWarning
+from kinetics_sym.numeric.transport import COEFFICIENTS, RATES
 from kinetics_sym.pipeline import GENERATED_DIR, REPO_TABLES_DIR, build_generated, build_tables
 from kinetics_sym.symbols import alpha, beta, kappa, theta
 
@@ -61,12 +62,17 @@ def test_hard_corners_against_mpmath(dims):
 
 
 def test_points_without_hcs_are_nan_with_one_counted_warning():
-    with pytest.warns(NoHCSWarning, match=r"2 point\(s\) with beta=-1"):
+    with pytest.warns(MissingValueWarning, match=r"2 of 3 points") as rec:
         out = numeric.evaluate("eta", "HD", alpha=np.array([0.5, 0.7, 0.9]),
                                beta=np.array([-1.0, 0.0, -1.0]), kappa=0.5)
     assert np.isnan(out[0]) and np.isnan(out[2]) and np.isfinite(out[1])
+    assert sum(isinstance(w.message, MissingValueWarning) for w in rec) == 1
+    with pytest.warns(MissingValueWarning):
+        assert np.isnan(numeric.evaluate("lambda", "HS", alpha=1.0, beta=-1.0, kappa=0.4))
     with pytest.raises(ValueError, match="elastic smooth"):
-        numeric.evaluate("lambda", "HS", alpha=1.0, beta=-1.0, kappa=0.4)
+        numeric.evaluate("lambda", "HS", alpha=1.0, beta=-1.0, kappa=0.4, errors="raise")
+    with pytest.raises(ValueError, match="smooth particles"):
+        numeric.evaluate("eta", "HD", alpha=0.5, beta=-1.0, kappa=0.5, errors="raise")
     with pytest.raises(ValueError, match=r"beta=1.5 is out of range"):
         numeric.evaluate("mu", "HS", alpha=0.5, beta=1.5, kappa=0.4)
     with pytest.raises(ValueError, match=r"theta=-1.0 is out of range"):

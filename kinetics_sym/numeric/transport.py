@@ -20,25 +20,24 @@ temperature ratio theta_HCS of :func:`kinetics_sym.numeric.ma.theta_hcs`:
   larger than L_c). In the highly unstable region (lambda* < tau_t mu*, k_par^2 < 0 in the
   derivation) no longitudinal mode ever restabilises: k_par = inf and L_c = 0 there.
 
-Points without an HCS: at beta = -1 (smooth, alpha < 1) theta_HCS is infinite; the coefficients
-are NaN there with one :class:`NoHCSWarning` counting the points (the quasi-smooth limit
-beta -> -1 is finite for eta*, eta_b*; evaluate at beta > -1). alpha = 1, beta = -1 raises the
-ValueError of :func:`~kinetics_sym.numeric.ma.theta_hcs`.
+Points without an HCS: at beta = -1 (smooth, alpha < 1) theta_HCS is infinite, and at alpha = 1,
+beta = -1 (elastic smooth) there is no HCS at all. The coefficients are NaN there, counted in the
+call's one :class:`~kinetics_sym.numeric.registry.MissingValueWarning` (``errors="raise"``: a
+ValueError naming the point). The quasi-smooth limit beta -> -1 is finite for eta*, eta_b*:
+evaluate at beta > -1.
 
 >>> round(eta("HS", alpha=1.0, beta=1.0, kappa=0.4), 12)   # Pidduck: 6 (1+K)^2/(6+13K)
 1.05
 """
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
 from kinetics_sym.model import check_param, get_dims
 from kinetics_sym.numeric.ma import theta_hcs
-from kinetics_sym.numeric.registry import finish, generated, register_quantity
+from kinetics_sym.numeric.registry import finish, generated, missing, register_quantity
 
-__all__ = ["NoHCSWarning", "COEFFICIENTS", "RATES", "transport_coefficient", "eta", "eta_b",
+__all__ = ["COEFFICIENTS", "RATES", "transport_coefficient", "eta", "eta_b",
            "lambda_", "lambda_t", "lambda_r", "mu", "mu_t", "mu_r", "xi", "nu_eta", "nu_tt",
            "nu_tr", "nu_rt", "nu_rr", "k_perp", "k_par", "L_c"]
 
@@ -46,10 +45,6 @@ COEFFICIENTS = ("eta", "eta_b", "lambda", "lambda_t", "lambda_r", "mu", "mu_t", 
 RATES = ("nu_eta", "nu_tt", "nu_tr", "nu_rt", "nu_rr")
 _SQUARES = ("k_perp2", "k_par2")
 _K2_ZERO = 1e-13
-
-
-class NoHCSWarning(RuntimeWarning):
-    """Some points have no HCS (beta = -1, alpha < 1): NaN was returned there."""
 
 
 def transport_coefficient(name: str, dims: str, *, alpha, beta, kappa, theta=None):
@@ -68,15 +63,14 @@ def transport_coefficient(name: str, dims: str, *, alpha, beta, kappa, theta=Non
     else:
         th = np.asarray(check_param("theta", theta), dtype=float)
     a, b, k, th = np.broadcast_arrays(a, b, k, th)
+    # theta_HCS = inf: smooth particles; NaN: elastic smooth, already reported by theta_hcs
+    missing(np.isposinf(th), "no HCS for smooth particles (beta = -1, theta_HCS = inf)",
+            alpha=a, beta=b, kappa=k)
     bad = ~np.isfinite(th)
     func = getattr(generated("transport_ma"), f"{name}_{d.name}")
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         value = np.where(bad, np.nan, func(alpha=a, beta=b, kappa=k,
                                             theta=np.where(bad, 1.0, th)))
-    if np.any(bad):
-        warnings.warn(f"{name} ({dims}): {int(np.sum(bad))} point(s) with beta=-1 and alpha<1 "
-                      "have no HCS (theta_HCS = inf): NaN returned there; allowed: beta > -1",
-                      NoHCSWarning, stacklevel=3)
     return finish(value)
 
 
