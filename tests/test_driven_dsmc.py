@@ -5,8 +5,8 @@ Splitting thermostat: rough disks alpha = 0.8, beta = 0, kappa = 1/2, eps = 1/2
 (docs/scenes/splitting.toml), four replicas at small N. The window is 4 replica SEMs plus the
 Maxwellian approximation's own gap (the MA neglects the cumulants; reference run N = 1e4 x 4,
 docs/driven.md: theta 1.3% and T 0.4% below the MA; the driving step adds less than 0.2% at the
-default dt_drive, docs/dsmc.md). Negative controls: the same window must reject the competing values (the
-eps-independent eps = 0 state, the HCS theta, and the MA at eps = 0.45 and 0.55).
+default dt_drive, docs/dsmc.md). Negative controls: the same window must reject the competing
+values (the eps-independent eps = 0 state, the HCS theta, and the MA at eps = 0.45 and 0.55).
 """
 import pytest
 
@@ -60,8 +60,8 @@ def test_splitting_steady_temperature_matches_ma_and_rejects_competitors(steady)
 
 def test_quadratic_drag_steady_state_matches_sonine_and_rejects_ma_and_linear_drag(tmp_path):
     """Smooth disks alpha = 0.7 under quadratic drag (xi0 = 0.3, gamma = 0.5 > gamma_c = 1/12):
-    the drag nonlinearity makes a2_st > 0 and lowers the cooling. DSMC (N = 4000 x 4, t <= 20 so that the
-    MSER window is not at its limit) must
+    the drag nonlinearity makes a2_st > 0 and lowers the cooling. DSMC (N = 4000 x 4, t <= 20 so
+    that the MSER window is not at its limit) must
     match the extended Sonine scheme (window: 4 SEM + 1.5% in T for the Euler-Ito step bias,
     + 0.01 in a2 for the truncation, cf. Article 4) and reject the MA (a2 = 0) and linear drag
     (gamma = 0: T_st = 0.733, a2 = 0.0003)."""

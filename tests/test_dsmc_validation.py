@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy import optimize
 
 from kinetics_sym.dsmc import parse_scene, run_scene
 
@@ -119,24 +118,18 @@ def test_langevin_linear_drag_steady_state(tmp_path):
     BFPE moment equations with the same mu coefficients:
     a2 = [(d+2) mu2^(0) - mu4^(0)] / [2 d (d+2) xi0/nu - (d+2) mu2^(1) + mu4^(1)].
     """
-    alpha, d, xi0 = 0.6, 2, 0.89
+    from kinetics_sym.numeric.driven import drag_state
+
+    alpha, xi0 = 0.6, 0.89
     raw = _scene(alpha=alpha, beta=-1.0,
                  driving={"type": "langevin", "xi0": xi0, "gamma": 0.0, "T_b": 1.0},
                  initial={"type": "maxwellian", "T": 0.5}, run={"time": 25},
                  record=("T", "a2"), every_t=0.5, steady_from_t=8, N=10000)
     summ, _ = _run(tmp_path, "lg", raw)
-    m20 = 1 - alpha ** 2
-    m40 = (d + 1.5 + alpha ** 2) * m20
-    m21 = 3 / 16 * m20
-    m41 = 3 / 32 * (10 * d + 39 + 10 * alpha ** 2) * m20 + (d - 1) * (1 + alpha)
-    xi_th = 2 * xi0
-
-    def eqs(p):
-        x, a2 = p
-        return [1 / x - 1 - (m20 + m21 * a2) / (d * xi_th) * math.sqrt(x),
-                a2 - ((d + 2) * m20 - m40) / (2 * d * (d + 2) * xi0 / math.sqrt(x)
-                                              - (d + 2) * m21 + m41)]
-    x, a2 = optimize.fsolve(eqs, [0.8, 0.0])
+    # the derived (T, a2) Sonine steady state; tests/test_driven_numeric.py checks it against
+    # the appendix's first line and the re-derived a2 above
+    sa = drag_state("HD", approx="sonine", alpha=alpha, xi0=xi0, gamma=0.0)
+    x, a2 = sa["T_st"], sa["a2"]
     st = summ["steady"]
     assert _within(st["T"], x, floor=0.01 * x), (st["T"], x)
     assert _within(st["a2"], a2, floor=0.003), (st["a2"], a2)

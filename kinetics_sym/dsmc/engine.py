@@ -351,7 +351,6 @@ class Branch:
                         sc.d_t, sc.d_r, sc.kappa, math.exp(self.log_scale), sc.T_ref)
                     self.n_acc, self.t, self.s_rescaled = 0, 0.0, 0.0
                 self.t_drive = self.t
-                was_driven = self._sim_driving().type != "none"
                 self.phase += 1
                 if self.phase >= len(self.phases):
                     self.finished = True
