@@ -92,11 +92,18 @@ def test_stochastic_smooth_example_matches_eq_stochastic_st_sa(tmp_path):
     assert not _within(T, T_st * 2 ** (2 / 3), floor=0.01 * T_st)
 
 
-def _ma_splitting(alpha, beta, kappa, eps, dims="HD", d_t=2, d_r=1):
-    """Maxwellian approximation of the splitting-thermostat steady state (Article 6, Eqs. 23):
-    -xi_t* nu T_t + (1-eps) nu_wn T_wn/2 = 0 and -xi_r* nu T_r + eps d_t nu_wn T_wn/(2 d_r) = 0,
-    with nu/nu_wn = (T/T_wn)^(1/2) and the project's MA production rates (Table
-    energy_production_rates)."""
+def _ma_splitting(alpha, beta, kappa, eps, dims="HD"):
+    """(T_st/T_wn, theta_st) of the derived Maxwellian approximation (Article 6, Eqs. 23;
+    kinetics_sym.numeric.driven, docs/driven.md)."""
+    kw = dict(driving="splitting", alpha=alpha, beta=beta, kappa=kappa, eps=eps)
+    return ks.evaluate("T_st", dims, **kw), ks.evaluate("theta_st", dims, **kw)
+
+
+def _ma_splitting_nu_at_T(alpha, beta, kappa, eps, dims="HD", d_t=2, d_r=1):
+    """The same balance with the collision frequency taken at the mean T instead of T_t (the
+    thesis's nu uses v_th = (2 tau_t T/m)^(1/2), Sec. IRHS): the unit slip the check must
+    reject (negative control). -xi_t* nu T_t + (1-eps)/2 = 0, -xi_r* nu T_r + eps d_t/(2 d_r) = 0
+    with nu/nu_wn = (T/T_wn)^(1/2)."""
     def eqs(p):
         tt, tr = p
         th, T = tr / tt, (d_t * tt + d_r * tr) / (d_t + d_r)
@@ -105,19 +112,24 @@ def _ma_splitting(alpha, beta, kappa, eps, dims="HD", d_t=2, d_r=1):
         return [-xt * math.sqrt(T) * tt + (1 - eps) / 2, -xr * math.sqrt(T) * tr
                 + eps * d_t / (2 * d_r)]
     tt, tr = optimize.fsolve(eqs, [1.0, 1.0])
-    return (d_t * tt + d_r * tr) / (d_t + d_r), tr / tt
+    return (d_t * tt + d_r * tr) / (d_t + d_r)
 
 
 def test_splitting_example_steady_state_near_article6_ma(tmp_path):
-    """theta_st within 2% and T_st within 3-5% above the MA (the cumulant a02 ~ 0.16 lifts T);
-    the eps = 0 MA theta (competing: a translational-only thermostat) is excluded."""
+    """theta_st and T_st of the example within 2% (+ 4 SEM) of the derived MA: the MA neglects
+    the cumulants (a02 ~ 0.16; long runs, docs/dsmc.md: T 0.5% and theta 1.2% below the MA).
+    Negative controls: the eps = 0 MA theta (a translational-only thermostat) and the MA with
+    nu taken at T instead of T_t (T_st 3.6% lower) are excluded."""
     raw, summ, _ = _run(tmp_path, "splitting.toml", run={"N": 4000, "time": 30, "replicas": 4},
                         obs={"steady_from_t": 10, "every_t": 0.5})
     c, p, dr = raw["collisions"], raw["particles"], raw["driving"]
     T_ma, th_ma = _ma_splitting(c["alpha"], c["beta"], p["kappa"], dr["eps"])
     T, th = summ["steady"]["T"], summ["steady"]["theta"]
     assert abs(th["mean"] / th_ma - 1) < 0.02 + 4 * th["sem"] / th_ma, (th, th_ma)
-    assert 0.01 < T["mean"] / T_ma - 1 < 0.05, (T, T_ma)
+    window_T = 0.01 + 4 * T["sem"] / T_ma
+    assert abs(T["mean"] / T_ma - 1) < window_T, (T, T_ma)
+    T_slip = _ma_splitting_nu_at_T(c["alpha"], c["beta"], p["kappa"], dr["eps"])
+    assert abs(T["mean"] / T_slip - 1) > window_T, (T, T_slip)
     _, th0 = _ma_splitting(c["alpha"], c["beta"], p["kappa"], 0.0)
     assert abs(th["mean"] / th0 - 1) > 0.3
 
