@@ -103,6 +103,26 @@ def test_laurent_structure_of_the_generated_rhs(dims):
         assert np.max(np.abs(fit - direct) / scale) < 1e-12
 
 
+@pytest.mark.parametrize("dims", ["HD", "HS"])
+def test_determinant_polynomial_is_the_determinant_and_theta_det_m_b(dims):
+    """The Laplace-expanded polynomial of the root scan equals the LAPACK determinant of the
+    system at random u, and, by the Schur complement, det M * theta * B of the solve route."""
+    rng = np.random.default_rng(5)
+    a, b, k = rng.uniform(0.3, 1, 6), rng.uniform(-0.9, 1, 6), rng.uniform(0.1, 1, 6)
+    tm = rng.uniform(0.3, 3, 6)
+    coef = nsr.laurent_coefficients(dims, a, b, k, tm)
+    m = coef.shape[1]
+    u = np.exp(rng.uniform(np.log(0.05), np.log(20), 9))
+    poly = nsr._horner(nsr.determinant_polynomial(coef), u) / u ** (2 * m)
+    g = np.einsum("pfcj,kj->pkfc", coef, u[:, None] ** nsr.POWERS)
+    lapack = np.linalg.det(g)
+    scale = np.abs(lapack) + np.linalg.norm(g, axis=(-2, -1)) ** m * 1e-3
+    assert np.max(np.abs(poly - lapack) / scale) < 1e-10
+    bal, _ = nsr.balance(coef, np.broadcast_to(u, (6, u.size)), tm[:, None])
+    schur = np.linalg.det(g[..., 1:, 1:]) * tm[:, None] * u * bal
+    np.testing.assert_allclose(schur, lapack, rtol=1e-8, atol=1e-10 * np.max(np.abs(lapack)))
+
+
 def test_broadcasting_shapes():
     a = np.array([[0.8], [0.9]])
     b = np.array([0.0, 0.3, 0.6])

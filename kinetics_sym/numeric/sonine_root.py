@@ -19,11 +19,14 @@ The cumulant system M(theta) a = -b(theta) and the theta balance
 B(theta) = rhs_theta(theta, a(theta)) / theta (d ln theta/ds, zero at the HCS) then cost a few
 array operations for any number of theta values and parameter points.
 
-Root selection (as the former scalar scan + ``brentq``): B on the grid
-theta_MA * logspace(-1.5, 1.5, 121); each sign change is a bracket. B = N / det M with N smooth,
-so a bracket across which det M also changes sign holds a pole of a(theta), not a root, and is
-dropped (the scalar solver converged to the pole there and rejected it by its residual). The
-other brackets are refined together by ``scipy.optimize.elementwise.find_root`` (vectorised
+Root selection. By the Schur complement, det g(theta) = det M(theta) * theta * B(theta) for the
+full (1 + n) x (1 + n) system g; each entry is a Laurent polynomial, so det g u^(2 (1 + n)) is a
+polynomial of degree 4 (1 + n) whose coefficients :func:`determinant_polynomial` computes once
+per point (Laplace expansion, exact up to rounding). Its signs on the grid
+theta_MA * logspace(-1.5, 1.5, 121) (Horner: no linear solve per grid point) give the brackets.
+A bracket that holds a root of det M as well (a pole of a(theta), where B need not vanish)
+fails the residual test below, as in the former scalar scan + ``brentq``. The brackets are
+refined together on B itself by ``scipy.optimize.elementwise.find_root`` (vectorised
 Chandrupatla: inverse quadratic interpolation or bisection) to a relative width of 1e-14; a
 refined point with |B| > 1e-6 max(|B| at the bracket ends) + 1e-12 is rejected. Per point the
 root closest to theta_MA in log theta is returned.
@@ -38,6 +41,7 @@ from __future__ import annotations
 
 import functools
 import importlib
+import itertools
 
 import numpy as np
 
@@ -47,6 +51,7 @@ __all__ = [
     "POWERS",
     "XTOL",
     "balance",
+    "determinant_polynomial",
     "laurent_coefficients",
     "linear_fixed_point",
     "rhs_functions",
@@ -83,15 +88,15 @@ def laurent_coefficients(d, alpha, beta, kappa, theta_ma):
     n = len(funcs) - 1
     t = np.asarray(theta_ma, dtype=float).reshape(-1, 1, 1)
     shape = (t.shape[0], NODES.size, n + 1)
-    # contiguous inputs of one shape (broadcasting in every operation costs far more)
+    # parameters (P, 1, 1), theta (P, 5, 1), cumulants (1, 1, 1 + n): the sub-expressions of
+    # the parameters alone are computed once per point, not once per node and column
     if t.size == 1:   # one point: scalar parameters, the cheapest generated-code path
         args = [float(np.asarray(x, dtype=float).ravel()[0]) for x in (alpha, beta, kappa)]
     else:
-        args = [np.broadcast_to(np.asarray(x, dtype=float).reshape(-1, 1, 1), shape).ravel()
-                for x in (alpha, beta, kappa)]
-    args.append((t * NODES[:, None] + np.zeros(shape)).ravel())
-    args += [np.broadcast_to(c, shape).ravel() for c in np.eye(n + 1)[1:]]   # a = 0, e_1, ...
-    vals = np.stack([f(*args).reshape(shape) for f in funcs], axis=1)      # (P, 1+n, 5, 1+n)
+        args = [np.asarray(x, dtype=float).reshape(-1, 1, 1) for x in (alpha, beta, kappa)]
+    args.append(t * NODES[:, None])
+    args += [c.reshape(1, 1, -1) for c in np.eye(n + 1)[1:]]   # columns a = 0, e_1, ...
+    vals = np.stack([np.broadcast_to(f(*args), shape) for f in funcs], axis=1)  # (P,1+n,5,1+n)
     vals[..., 1:] -= vals[..., :1]
     return np.einsum("jm,pfmc->pfcj", _FROM_NODES, vals)
 
@@ -148,6 +153,54 @@ def balance(coef, u, theta_ma):
     return _balance(_system(coef, u), u, theta_ma)
 
 
+def determinant_polynomial(coef):
+    """det of the full (1 + n) x (1 + n) system g(u) as a polynomial, for every point.
+
+    coef: (P, 1 + n, 1 + n, 5) from :func:`laurent_coefficients`. Each entry of g is a Laurent
+    polynomial in u of powers -2..2, so det g (u) u^(2 m), m = 1 + n, is a polynomial of degree
+    4 m. Its coefficients, shape (4 m + 1, P), lowest power first, come from a Laplace expansion
+    along the rows with every minor computed once (80 polynomial products for m = 5). By the
+    Schur complement, det g = det M (g_00 + g_0 . a(u)) = det M * theta * B(u) (see
+    :func:`balance`), so its positive-u roots are the HCS candidates, whatever the sign of
+    det M.
+    """
+    P, m = coef.shape[:2]
+    entries = np.ascontiguousarray(np.moveaxis(coef, 0, -1))   # (m, m, 5, P): points last
+    minors = {(): np.ones((1, P))}          # minors of the last k rows, keyed by their columns
+    for k in range(1, m + 1):
+        row, new = m - k, {}
+        for cols in itertools.combinations(range(m), k):
+            acc = None
+            for i, c in enumerate(cols):
+                term = _times(entries[row, c], minors[cols[:i] + cols[i + 1:]])
+                if acc is None:
+                    acc = term
+                elif i % 2:
+                    acc -= term
+                else:
+                    acc += term
+            new[cols] = acc
+        minors = new
+    return minors[tuple(range(m))]
+
+
+def _times(entry, poly):
+    """Product of polynomials with coefficients entry (J, P) and poly (L, P)."""
+    out = np.zeros((poly.shape[0] + entry.shape[0] - 1, poly.shape[1]))
+    for j in range(entry.shape[0]):
+        out[j:j + poly.shape[0]] += entry[j] * poly
+    return out
+
+
+def _horner(c, u):
+    """Polynomials with coefficients c (L, P) at u (K,): shape (P, K)."""
+    val = np.repeat(c[-1][None, :], u.size, axis=0)
+    for j in range(c.shape[0] - 2, -1, -1):
+        val *= u[:, None]
+        val += c[j]
+    return val.T
+
+
 def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
     """HCS (theta, a) of the linear scheme for 1-D parameter arrays of length P.
 
@@ -159,20 +212,21 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
                                     for x in (alpha, beta, kappa, theta_ma))
     coef = laurent_coefficients(d, alpha, beta, kappa, theta_ma)
     tm = theta_ma[:, None]
-    grid = np.broadcast_to(GRID, (tm.shape[0], GRID.size))
-    g = _system(coef, grid)
-    vals, _ = _balance(g, grid, tm)
+    poly = determinant_polynomial(coef)
+    finite = np.isfinite(poly).all(axis=0)
+    poly[:, ~finite] = 0.0
+    vals = _horner(poly, GRID)          # det g (u) u^(2m): the sign of theta det M B
+    vals[~finite] = np.nan
     with np.errstate(invalid="ignore"):
-        p, i = np.nonzero(np.isfinite(vals[:, :-1]) & np.isfinite(vals[:, 1:])
-                          & (vals[:, :-1] * vals[:, 1:] <= 0))
-    # B = N / det M with N smooth in theta: a sign change of B across which det M changes sign
-    # is a pole of a(theta), not a root (refined, it would converge to the pole and fail the
-    # residual test below, as in brentq + residual); drop those brackets up front
-    m = g[p[:, None], np.stack([i, i + 1], axis=1), 1:, 1:]
-    det = np.linalg.det(np.where(np.isfinite(m), m, 0.0))
-    root = det[:, 0] * det[:, 1] > 0
-    p, i = p[root], i[root]
-    v0, v1 = vals[p, i], vals[p, i + 1]
+        p, i = np.nonzero(vals[:, :-1] * vals[:, 1:] <= 0)
+    # a root of det g where det M = 0 too is a pole of a(theta) and B, not an HCS: refined on B
+    # it fails the residual test below
+    if p.size == 0:
+        nan = np.full(theta_ma.shape, np.nan)
+        return nan, np.full((nan.size, coef.shape[1] - 1), np.nan)
+    ends = np.stack([GRID[i], GRID[i + 1]], axis=1)
+    ends = _balance(_system(coef[p], ends), ends, tm[p], True)[0]
+    v0, v1 = ends[:, 0], ends[:, 1]
 
     def f(x, idx):
         q = p[idx]

@@ -56,23 +56,29 @@ def hcs_arguments(dims: str, *, alpha, beta, kappa, variant: str = DEFAULT_ROUGH
             tuple(x[:, i].reshape(shape) for i in range(x.shape[1])))
 
 
-def sonine_transport(name: str, dims: str, *, alpha, beta, kappa,
+def sonine_transport(name, dims: str, *, alpha, beta, kappa,
                      variant: str = DEFAULT_ROUGH):
     """Evaluate the generated ``name`` (one of :data:`SONINE_NAMES`) at the Sonine HCS.
 
-    Broadcasts over arrays; NaN where no Sonine HCS exists.
+    Broadcasts over arrays; NaN where no Sonine HCS exists. ``name`` may be a tuple of names:
+    then a tuple of values comes back, all at one solve of the HCS fixed point.
     """
-    if name not in SONINE_NAMES:
-        raise ValueError(f"name={name!r} is not allowed; allowed values: "
-                         f"{', '.join(SONINE_NAMES)}")
+    names = (name,) if isinstance(name, str) else tuple(name)
+    for n in names:
+        if n not in SONINE_NAMES:
+            raise ValueError(f"name={n!r} is not allowed; allowed values: "
+                             f"{', '.join(SONINE_NAMES)}")
     d = get_dims(dims).name
     a, b, k, state = hcs_arguments(dims, alpha=alpha, beta=beta, kappa=kappa, variant=variant)
     bad = ~np.all([np.isfinite(s) for s in state], axis=0)
     state = tuple(np.where(bad, 1.0 if i == 0 else 0.0, s) for i, s in enumerate(state))
-    func = getattr(generated("transport_sonine"), f"{name}_{d}")
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        value = np.where(bad, np.nan, func(a, b, k, *state))
-    return finish(value)
+    module = generated("transport_sonine")
+    values = []
+    for n in names:
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            values.append(finish(np.where(bad, np.nan, getattr(module, f"{n}_{d}")(a, b, k,
+                                                                                  *state))))
+    return values[0] if isinstance(name, str) else tuple(values)
 
 
 _CHOICES = {"variant": ROUGH_VARIANTS}
@@ -111,11 +117,9 @@ REGISTERED = {n: _register(n, s) for n, s in _SUMMARIES.items()}
 
 
 def _wave_numbers(dims, alpha, beta, kappa, variant):
-    kp2 = np.asarray(sonine_transport("k_perp2", dims, alpha=alpha, beta=beta, kappa=kappa,
-                                      variant=variant))
-    kl2 = np.asarray(sonine_transport("k_par2", dims, alpha=alpha, beta=beta, kappa=kappa,
-                                      variant=variant))
-    return wave_numbers(kp2, kl2)
+    kp2, kl2 = sonine_transport(("k_perp2", "k_par2"), dims, alpha=alpha, beta=beta,
+                                kappa=kappa, variant=variant)
+    return wave_numbers(np.asarray(kp2), np.asarray(kl2))
 
 
 def _register_wave(name, index, summary):
