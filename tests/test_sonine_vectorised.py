@@ -123,6 +123,26 @@ def test_determinant_polynomial_is_the_determinant_and_theta_det_m_b(dims):
     np.testing.assert_allclose(schur, lapack, rtol=1e-8, atol=1e-10 * np.max(np.abs(lapack)))
 
 
+@pytest.mark.parametrize("dims", ["HD", "HS"])
+def test_polynomial_and_lapack_scans_find_the_same_roots(dims):
+    """Below POLYNOMIAL_SCAN_MIN points the brackets come from LAPACK determinants on the grid,
+    above from the determinant polynomial: the same roots (and the same failures), bit for bit
+    apart from rounding, on points that include no-fixed-point cases near beta = -1."""
+    rng = np.random.default_rng(11)
+    n = nsr.POLYNOMIAL_SCAN_MIN + 16
+    a, b, k = rng.uniform(0, 1, n), rng.uniform(-0.99, 1, n), rng.uniform(0.05, 1, n)
+    tm = np.asarray(evaluate("theta_hcs", dims, alpha=a, beta=b, kappa=k))
+    big_theta, big_cums = nsr.linear_fixed_point(dims, a, b, k, tm)
+    small = [nsr.linear_fixed_point(dims, a[i:i + 1], b[i:i + 1], k[i:i + 1], tm[i:i + 1])
+             for i in range(n)]
+    small_theta = np.array([s[0][0] for s in small])
+    small_cums = np.array([s[1][0] for s in small])
+    assert np.isnan(big_theta).any() and not np.isnan(big_theta).all()
+    np.testing.assert_array_equal(np.isnan(big_theta), np.isnan(small_theta))
+    np.testing.assert_allclose(big_theta, small_theta, rtol=1e-12)
+    np.testing.assert_allclose(big_cums, small_cums, rtol=1e-9, atol=1e-12)
+
+
 def test_broadcasting_shapes():
     a = np.array([[0.8], [0.9]])
     b = np.array([0.0, 0.3, 0.6])

@@ -23,7 +23,8 @@ Root selection. By the Schur complement, det g(theta) = det M(theta) * theta * B
 full (1 + n) x (1 + n) system g; each entry is a Laurent polynomial, so det g u^(2 (1 + n)) is a
 polynomial of degree 4 (1 + n) whose coefficients :func:`determinant_polynomial` computes once
 per point (Laplace expansion, exact up to rounding). Its signs on the grid
-theta_MA * logspace(-1.5, 1.5, 121) (Horner: no linear solve per grid point) give the brackets.
+theta_MA * logspace(-1.5, 1.5, 121) (Horner: no linear solve per grid point) give the brackets
+(for fewer than :data:`POLYNOMIAL_SCAN_MIN` points, det g is LAPACK's on the grid: same signs).
 A bracket that holds a root of det M as well (a pole of a(theta), where B need not vanish)
 fails the residual test below, as in the former scalar scan + ``brentq``. The brackets are
 refined together on B itself by ``scipy.optimize.elementwise.find_root`` (vectorised
@@ -67,6 +68,8 @@ _FROM_NODES = np.linalg.inv(NODES[:, None] ** POWERS[None, :])
 #: relative bracket width at which the root refinement stops
 XTOL = 1e-14
 MAX_ITER = 200
+#: from this many points on, the brackets come from :func:`determinant_polynomial`
+POLYNOMIAL_SCAN_MIN = 64
 
 
 @functools.cache
@@ -212,10 +215,15 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
                                     for x in (alpha, beta, kappa, theta_ma))
     coef = laurent_coefficients(d, alpha, beta, kappa, theta_ma)
     tm = theta_ma[:, None]
-    poly = determinant_polynomial(coef)
-    finite = np.isfinite(poly).all(axis=0)
-    poly[:, ~finite] = 0.0
-    vals = _horner(poly, GRID)          # det g (u) u^(2m): the sign of theta det M B
+    if coef.shape[0] < POLYNOMIAL_SCAN_MIN:   # a few points: LAPACK det on the grid is cheaper
+        g = _system(coef, np.broadcast_to(GRID, (coef.shape[0], GRID.size)))
+        finite = np.isfinite(g).all(axis=(1, 2, 3))
+        vals = np.linalg.det(np.where(finite[:, None, None, None], g, 0.0))
+    else:
+        poly = determinant_polynomial(coef)
+        finite = np.isfinite(poly).all(axis=0)
+        poly[:, ~finite] = 0.0
+        vals = _horner(poly, GRID)      # det g (u) u^(2m): the sign of theta det M B
     vals[~finite] = np.nan
     with np.errstate(invalid="ignore"):
         p, i = np.nonzero(vals[:, :-1] * vals[:, 1:] <= 0)
