@@ -1,5 +1,6 @@
 """The accuracy/cost study: the --quick study end to end (the CI check), its table and figure,
-the Pareto front, errors against the reference SEM, the flux hook, resuming, bad input."""
+the Pareto front, errors against the reference SEM, the flux family, resuming, bad input.
+Merging a part of the study into the table: tests/test_accuracy_merge.py."""
 import math
 
 import numpy as np
@@ -89,11 +90,14 @@ def test_the_fixed_points_cover_the_hard_cases():
     assert all(r.N <= 10000 for c in cases(quick=True) for r in dsmc_plan(c, quick=True))
 
 
-# --------------------------------------------------------------------------- flux hook
-def test_flux_hook(tmp_path, monkeypatch):
+# --------------------------------------------------------------------------- flux family
+def test_flux_cases_from_the_long_table(tmp_path, monkeypatch):
     assert flux_cases(tmp_path / "absent.csv") == []
     path = tmp_path / "flux_rates_dsmc.csv"
-    path.write_text("dims,kappa,alpha,beta,nu_eta_dsmc,nu_eta_dsmc_sem\nHD,0.5,0.9,0.0,1.1,0.01\n")
+    path.write_text("dims,kappa,alpha,beta,quantity,dsmc,dsmc_sem,N,replicas,repeats\n"
+                    "HD,0.5,0.9,0.0,nu_eta,1.1,0.01,50000,8,2\n"
+                    "HD,0.5,0.9,0.0,zeta,0.2,0.001,50000,8,2\n"       # not a rate: left out
+                    "HD,0.5,0.9,0.0,nu_rt,,,50000,8,2\n")             # no value: left out
     monkeypatch.setattr(refs, "FLUX_TABLE", path)
     (case,) = flux_cases(path)
     assert case.family == "flux" and case.quantities == ("nu_eta",)
@@ -101,8 +105,9 @@ def test_flux_hook(tmp_path, monkeypatch):
     from kinetics_sym.accuracy.study import _reference_map
     rows, _ = evaluator_rows(case, budget=0.0)
     df = add_errors(rows, _reference_map([case], [], tmp_path / "none.csv"))
-    (r,) = df.to_dict("records")
-    assert r["route"] == "MA" and r["ref"] == 1.1 and r["err_sem"] == 0.01
+    assert list(df["route"]) == ["MA", "Sonine"]
+    assert (df["ref"] == 1.1).all() and (df["err_sem"] == 0.01).all()
+    assert df["ref_source"].iloc[0] == "flux_rates_dsmc.csv (DSMC N=50000 x 8 x 2 repeats, eps -> 0)"
     bad = tmp_path / "bad.csv"
     bad.write_text("dims,alpha\nHD,0.9\n")
     with pytest.raises(ValueError, match="missing column"):
@@ -136,9 +141,18 @@ def test_quick_study_table(quick):
     assert (th["ref_sem"] == refs.hcs_reference(cases(quick=True)[0])["theta"][1]).all()
     ma, so = (th[th["route"] == r]["abs_err"].item() for r in ("MA", "Sonine"))
     assert ma > 10 * th["err_sem"].iloc[0] and so < ma     # MA misses theta by ~6 %
-    dsmc = df[df["route"].str.startswith("DSMC") & (df["family"] == "hcs")]
+    dsmc = df[df["route"].str.startswith("DSMC") & df["family"].isin(["hcs", "flux"])]
     assert np.isfinite(dsmc["value_sem"]).all() and (dsmc["value_sem"] > 0).all()
-    assert "flux" in " ".join(df.attrs["notes"])          # the hook says it was skipped
+    # the flux family: MA, Sonine and a DSMC route against tables/flux_rates_dsmc.csv
+    flux = df[df["family"] == "flux"]
+    assert set(flux["case"]) == {"flux_HD_a0.9_b0"}
+    assert {"MA", "Sonine", "DSMC N=1e3 x4", "reference"} <= set(flux["route"])
+    assert flux["ref_source"].str.startswith("flux_rates_dsmc.csv").all()
+    # the splitting thermostat: Sonine rows, cumulants against tables/splitting_validation.csv
+    sp = df[(df["family"] == "splitting") & (df["route"] == "Sonine")]
+    assert set(sp["quantity"]) == {"T_st", "theta_st", "a20_st", "a02_st", "a11_st"}
+    assert sp[sp["quantity"] == "a02_st"]["ref_source"].item().startswith(
+        "splitting_validation.csv")
 
 
 def test_quick_study_figure_and_front(quick):
@@ -176,6 +190,8 @@ def test_committed_table_has_the_documented_columns():
     (["--quick"], "--quick is allowed only with --study"),
     (["--study", "--dims", "HD"], "--dims is not allowed"),
     (["--study", "--routes", "evaluator,foo"], "routes="),
+    (["--study", "--family", "splitting,foo"], "families=['splitting', 'foo'] is not allowed"),
+    (["--family", "flux"], "--family is allowed only with --study"),
     (["--study", "--workers", "0"], "workers=0 is out of range"),
     (["--study", "--workers", "two"], "workers='two' is not an integer"),
     (["--dims", "HD"], "--alpha, --beta, --kappa required"),

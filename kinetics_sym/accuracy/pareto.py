@@ -12,11 +12,15 @@ import numpy as np
 
 __all__ = ["pareto_front", "route_summary", "plot_accuracy_cost", "PLOT_ERROR"]
 
-#: the error drawn for each quantity: relative for scales (theta, temperatures, tail exponents),
-#: absolute for cumulants (dimensionless, often near zero, where a relative error means nothing)
+#: the error drawn for each quantity: relative for scales (theta, temperatures, tail exponents,
+#: the diagonal relaxation rates nu_eta, nu_tt, nu_rr), absolute for cumulants and the cross
+#: rates nu_tr, nu_rt (often near zero, where a relative error means nothing)
 PLOT_ERROR = {"theta": "rel_err", "T_st": "rel_err", "theta_st": "rel_err",
               "gamma_w": "rel_err", "gamma_cw": "rel_err", "a20": "abs_err", "a02": "abs_err",
-              "a11": "abs_err", "a00_1": "abs_err", "a2_st": "abs_err"}
+              "a11": "abs_err", "a00_1": "abs_err", "a2_st": "abs_err", "a20_st": "abs_err",
+              "a02_st": "abs_err", "a11_st": "abs_err", "a00_1_st": "abs_err",
+              "nu_eta": "rel_err", "nu_tt": "rel_err", "nu_rr": "rel_err", "nu_tr": "abs_err",
+              "nu_rt": "abs_err"}
 
 
 def pareto_front(times, errors, rtol: float = 1e-9) -> np.ndarray:
@@ -105,6 +109,7 @@ def plot_accuracy_cost(df, path, title: str = "") -> list[str]:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import LogLocator, NullLocator
 
     quantities = [q for q in PLOT_ERROR if (df["quantity"] == q).any()]
     quantities = [q for q in quantities if len(route_summary(df, q))]
@@ -141,6 +146,12 @@ def plot_accuracy_cost(df, path, title: str = "") -> list[str]:
         ax.set_title(f"{q} ({'relative' if col == 'rel_err' else 'absolute'} error)",
                      fontsize=9)
         ax.tick_params(labelsize=7)
+        # no minor ticks (over ~10 decades they dominate the drawing time); errors also at
+        # 2 and 5 times a decade, so that a panel spanning less than a decade is labelled
+        ax.xaxis.set_major_locator(LogLocator(numticks=6))
+        ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0), numticks=8))
+        ax.xaxis.set_minor_locator(NullLocator())
+        ax.yaxis.set_minor_locator(NullLocator())
         ax.grid(True, which="major", lw=0.3, alpha=0.5)
     for ax in axes.ravel()[len(quantities):]:
         ax.axis("off")
@@ -151,8 +162,12 @@ def plot_accuracy_cost(df, path, title: str = "") -> list[str]:
     fig.legend(list(seen.values()), list(seen), loc="lower center", ncol=len(seen),
                fontsize=8, frameon=False)
     if title:
-        fig.suptitle(title, fontsize=9)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97 if title else 1))
+        fig.suptitle(title, fontsize=9, y=1.0 - 0.15 / (3.0 * nrow + 0.6))
+    # fixed margins (tight_layout measures every tick label: seconds for 20 panels)
+    height = 3.0 * nrow + 0.6
+    fig.subplots_adjust(left=0.06 if ncol > 2 else 0.15, right=0.99, wspace=0.32,
+                        hspace=0.45, bottom=0.55 / height + 0.04,
+                        top=1.0 - (0.75 if title else 0.4) / height)
     fig.savefig(path, dpi=130)
     plt.close(fig)
     return quantities

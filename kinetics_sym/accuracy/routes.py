@@ -7,10 +7,13 @@ without the reference columns, which :func:`kinetics_sym.accuracy.study.add_erro
   ``sonine`` (and ``sonine_a3`` for drag, the MA loss+gain tail for gamma_w); wall time per
   call, the median of repeated calls after a warm-up (:func:`~kinetics_sym.accuracy.single.
   time_call`). MA cumulants are 0 by construction (value 0, the time of the MA theta call).
+  A Sonine value that does not exist at a point (no Sonine HCS fixed point near beta = -1, so
+  no Sonine flux rates) is a row with value NaN and the evaluator's reason in ``note``.
 * **ODE** (:func:`ode_rows`): the same theory integrated in time to its steady state
-  (:func:`kinetics_sym.numeric.sonine.evolve` for the HCS, ``splitting_evolve`` and
-  ``drag_evolve`` for driven states), from the DSMC initial state; the horizon doubles until the
-  state changes by less than 1e-9 (relative) over its last fifth.
+  (:func:`kinetics_sym.numeric.sonine.evolve` for the HCS, ``splitting_evolve`` /
+  ``splitting_sonine_evolve`` and ``drag_evolve`` for driven states), from the DSMC initial
+  state; the horizon doubles until the state changes by less than 1e-9 (relative) over its last
+  fifth.
 * **derivation** (:func:`derivation_rows`): :mod:`kinetics_sym.accuracy.derivation` in a
   subprocess, cold (an empty ``KINETICS_SYM_CACHE_DIR``) and then warm (the same, now filled,
   directory): one run per (family, dims) serves all points of that family, and its wall time is
@@ -38,12 +41,14 @@ EVALUATORS = {
     "hcs": [("MA", "ma", {}), ("Sonine", "sonine", {})],
     "splitting": [("MA", "ma", {}), ("Sonine", "sonine", {})],
     "drag": [("MA", "ma", {}), ("Sonine", "sonine", {}), ("Sonine a3", "sonine_a3", {})],
-    "flux": [("MA", "ma", {})],
+    "flux": [("MA", "ma", {}), ("Sonine", "sonine", {})],
 }
 #: registry name of each study quantity
 REGISTRY = {"theta": "theta_hcs", "a20": "a20_hcs", "a02": "a02_hcs", "a11": "a11_hcs",
             "a00_1": "a00_1_hcs"}
 CUMULANTS = ("a20", "a02", "a11", "a00_1")
+#: quantities that are 0 in the MA (a Maxwellian): HCS, splitting and drag cumulants
+MA_ZERO = CUMULANTS + tuple(f"{c}_st" for c in CUMULANTS) + ("a2_st",)
 
 
 def base_row(case, quantity, route, approx, value, *, sem=math.nan, wall=math.nan, repeats=1,
@@ -95,7 +100,7 @@ def evaluator_rows(case, budget: float = 0.3) -> tuple[list[dict], list[str]]:
     for route, approx, extra in EVALUATORS[case.family]:
         ma_time = None
         for q in case.quantities:
-            if approx == "ma" and q in CUMULANTS + ("a2_st",):
+            if approx == "ma" and q in MA_ZERO:
                 rows.append(base_row(case, q, route, approx, 0.0, wall=ma_time or math.nan,
                                      note="0 by construction (Maxwellian)"))
                 continue
@@ -110,7 +115,7 @@ def evaluator_rows(case, budget: float = 0.3) -> tuple[list[dict], list[str]]:
                 continue
             ma_time = wall if (approx == "ma" and q in ("theta", "T_st")) else ma_time
             rows.append(base_row(case, q, route, approx, v, wall=wall, repeats=n, note=note))
-        if approx == "ma" and case.family in ("hcs", "drag") and ma_time is not None:
+        if approx == "ma" and ma_time is not None:
             for r in rows:
                 if r["route"] == route and r["note"].startswith("0 by construction"):
                     r["wall_time_s"] = ma_time
@@ -181,17 +186,22 @@ def _ode_hcs(case, approx):
 
 
 def _ode_splitting(case, approx):
-    from kinetics_sym.numeric.driven import splitting_evolve
+    """MA (``splitting_evolve``: T, theta) or Sonine (``splitting_sonine_evolve``: T, theta and
+    the cumulants, from a Maxwellian) from the DSMC start T = T_wn, theta = 1."""
+    from kinetics_sym.numeric.driven import splitting_evolve, splitting_sonine_evolve
+    from kinetics_sym.numeric.splitting_sonine import cumulants
 
     p = case.params
+    evolve = splitting_sonine_evolve if approx == "sonine" else splitting_evolve
+    names = ("T", "theta") + (cumulants(case.dims) if approx == "sonine" else ())
 
     def step(t_max):
-        out = splitting_evolve(case.dims, np.linspace(0, t_max, 201), T0=1.0, theta0=1.0,
-                               alpha=p["alpha"], beta=p["beta"], kappa=p["kappa"], eps=p["eps"])
-        return out["t"], np.array([out["T"], out["theta"]])
+        out = evolve(case.dims, np.linspace(0, t_max, 201), T0=1.0, theta0=1.0,
+                     alpha=p["alpha"], beta=p["beta"], kappa=p["kappa"], eps=p["eps"])
+        return out["t"], np.array([out[n] for n in names])
 
     y, _ = integrate_to_steady(step, 40.0)
-    return {"T_st": y[0], "theta_st": y[1]}
+    return {f"{n}_st": v for n, v in zip(names, y)}
 
 
 def _ode_drag(case, approx):
@@ -209,7 +219,7 @@ def _ode_drag(case, approx):
 
 
 ODES = {"hcs": (_ode_hcs, [("ODE MA", "ma"), ("ODE Sonine", "sonine")]),
-        "splitting": (_ode_splitting, [("ODE MA", "ma")]),
+        "splitting": (_ode_splitting, [("ODE MA", "ma"), ("ODE Sonine", "sonine")]),
         "drag": (_ode_drag, [("ODE MA", "ma"), ("ODE Sonine", "sonine")])}
 
 

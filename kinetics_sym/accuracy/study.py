@@ -14,6 +14,11 @@
    ref)/err_sem``; an error below about 2 err_sem is not resolved. ``vs_evaluator`` cross-checks
    the ODE and derivation rows against the evaluator of the same theory;
 5. writes the table (:data:`COLUMNS`) and the figure (:func:`.pareto.plot_accuracy_cost`).
+
+``families`` runs some families only (``--family splitting,flux``): their rows are merged into
+the existing table (:mod:`.merge`: by (case, quantity, route); every other row is kept byte for
+byte) and the figure is drawn from the merged table. The driven-state references then come from
+the table's own reference rows unless the DSMC routes run them again.
 """
 from __future__ import annotations
 
@@ -26,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from kinetics_sym.accuracy import reference as refs
-from kinetics_sym.accuracy.cases import Case, cases as study_cases
+from kinetics_sym.accuracy.cases import QUICK_FLUX, Case, cases as study_cases, check_families
 from kinetics_sym.accuracy.routes import (
     derivation_jobs,
     derivation_rows,
@@ -46,27 +51,37 @@ COLUMNS = ["case", "family", "dims", "kappa", "alpha", "beta", "eps", "xi0", "ga
 ROUTE_GROUPS = ("evaluator", "ode", "derivation", "dsmc")
 
 
-def flux_cases(path=None) -> list[Case]:
-    """Cases of the flux relaxation-rate hook: one per row of the DSMC table, if it exists."""
+def flux_cases(path=None, quick: bool = False) -> list[Case]:
+    """Cases of the flux relaxation rates: one per point of the DSMC table, if it exists
+    (``quick``: the point :data:`~kinetics_sym.accuracy.cases.QUICK_FLUX` only)."""
     out = []
     for r in refs.flux_reference(path):
+        if quick and (r["dims"], r["alpha"], r["beta"]) != QUICK_FLUX:
+            continue
         out.append(Case("flux", r["dims"], {"alpha": r["alpha"], "beta": r["beta"],
                                             "kappa": r["kappa"]}, tuple(r["quantities"])))
     return out
 
 
-def _reference_map(cases, dsmc_rows, stored_path) -> dict:
-    """{(case key, quantity): (ref, ref_sem, source)} for every case."""
+def _reference_map(cases, dsmc_rows, stored_path, own_table: bool = False) -> dict:
+    """{(case key, quantity): (ref, ref_sem, source)} for every case.
+
+    ``stored_path``: the table whose reference rows give the driven-state references that this
+    run does not measure. ``own_table``: that is the table being merged into, so their source
+    is kept as it stands there ("this study ..."), not renamed to the table's file.
+    """
     out = {}
     for c in cases:
         if c.family == "hcs":
             out.update({(c.key, q): v for q, v in refs.hcs_reference(c).items()})
+        if c.family == "splitting":
+            out.update({(c.key, q): v for q, v in refs.splitting_reference(c).items()})
     for r in refs.flux_reference():
         for c in cases:
             if c.family == "flux" and (c.dims, c.params["alpha"], c.params["beta"]) == \
                     (r["dims"], r["alpha"], r["beta"]):
                 for q, (v, s) in r["quantities"].items():
-                    out[(c.key, q)] = (v, s, refs.FLUX_TABLE.name)
+                    out[(c.key, q)] = (v, s, r["source"])
     fresh = {(r["case"], r["quantity"]): (r["value"], r["value_sem"],
                                           f"this study (DSMC N={r['N']:.0e} x {r['replicas']})")
              for r in dsmc_rows if r["route"] == "reference" and math.isfinite(r["value"])}
@@ -78,7 +93,8 @@ def _reference_map(cases, dsmc_rows, stored_path) -> dict:
                     out[(c.key, q)] = fresh[(c.key, q)]
                 elif (c.key, q) in stored:
                     v, s, src = stored[(c.key, q)]
-                    out[(c.key, q)] = (v, s, src.replace("this study", refs.STUDY_TABLE.name))
+                    out[(c.key, q)] = (v, s, src if own_table else
+                                       src.replace("this study", refs.STUDY_TABLE.name))
     return out
 
 
@@ -173,6 +189,12 @@ def _evaluators(cases, budget):
     return rows, notes
 
 
+def _cache_name(kind: str, families) -> str:
+    """rows_<kind>.json for the whole study, rows_<kind>_<families>.json for a part of it."""
+    full = families is None or tuple(families) == check_families(None)
+    return f"rows_{kind}.json" if full else f"rows_{kind}_{'_'.join(families)}.json"
+
+
 def _cached(path: Path, cases, compute):
     """(rows, notes) stored in ``path`` for the same cases, else computed and stored."""
     keys = [c.key for c in cases]
@@ -199,7 +221,7 @@ def _check_routes(routes):
 def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
               workers=None, scheduler=None, quiet: bool = True, serial=None,
               timing_budget: float | None = None, derivation_families=None,
-              derivation_timeout: float = 1200.0):
+              derivation_timeout: float = 1200.0, families=None):
     """Run the accuracy/cost study; returns the table (DataFrame, :data:`COLUMNS`).
 
     Parameters
@@ -221,6 +243,10 @@ def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
         Derivation families to run (default: all; quick: ``hcs_ma``).
     derivation_timeout : float
         Seconds after which a derivation subprocess is stopped (its rows then say so).
+    families : sequence of str, optional
+        Families to run (default: all): ``hcs``, ``splitting``, ``drag``, ``flux``. A part of
+        them is merged into ``table`` when it exists (module notes); the returned DataFrame
+        holds the rows of this run only.
 
     A rerun into the same ``out`` resumes: the evaluator and ODE rows (``rows_*.json``), the
     finished derivations and the finished DSMC points are reused, the rest is run.
@@ -231,19 +257,23 @@ def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
     if workers is not None and (isinstance(workers, bool) or int(workers) != workers
                                 or workers < 1):
         raise ValueError(f"workers={workers!r} is out of range; allowed: integers >= 1")
+    run_fams = check_families(families)
+    partial = run_fams != check_families(None)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     machine = _machine()
     t_start = time.perf_counter()
     budget = timing_budget if timing_budget is not None else (0.02 if quick else 0.3)
-    cases = study_cases(quick) + ([] if quick else flux_cases())
+    cases = study_cases(quick, run_fams) + (flux_cases(quick=quick) if "flux" in run_fams
+                                            else [])
     rows, notes = [], []
     if "evaluator" in routes:
-        r, n = _cached(out / "rows_evaluator.json", cases, lambda: _evaluators(cases, budget))
+        r, n = _cached(out / _cache_name("evaluator", run_fams), cases,
+                       lambda: _evaluators(cases, budget))
         rows += r
         notes += n
     if "ode" in routes:
-        rows += _cached(out / "rows_ode.json", cases,
+        rows += _cached(out / _cache_name("ode", run_fams), cases,
                         lambda: ([r for c in cases for r in ode_rows(c, budget)], []))[0]
     results, thread = {}, None
     if "derivation" in routes:
@@ -257,9 +287,14 @@ def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
         if "dsmc" in routes:
             from kinetics_sym.accuracy.dsmc_routes import run_dsmc
 
+            from kinetics_sym.accuracy.flux_routes import flux_dsmc_rows
+
             dsmc, n = run_dsmc(cases, out, quick=quick, workers=workers, scheduler=scheduler,
                                quiet=quiet, serial=serial if serial is not None else
                                (quick and workers is None and scheduler is None))
+            notes += n
+            r, n = flux_dsmc_rows(cases, out, quick=quick)
+            dsmc += r
             notes += n
     finally:
         if thread is not None:
@@ -269,26 +304,44 @@ def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
             for temp in ("cold", "warm"):
                 rows += derivation_rows(job, results[(job[0], job[1], temp)], temp)
     rows += dsmc
-    if not any(c.family == "flux" for c in cases):
+    if "flux" in run_fams and not any(c.family == "flux" for c in cases):
         notes.append(f"flux relaxation rates: no DSMC table {refs.FLUX_TABLE.name}; rows "
-                     "skipped (hook: kinetics_sym.accuracy.reference.flux_reference)")
-    ref_map = _reference_map(cases, dsmc, refs.STUDY_TABLE)
-    rows += reference_rows(cases, ref_map, rows)
+                     "skipped (kinetics_sym.accuracy.reference.flux_reference)")
+    notes += [f"{r['case']} {r['quantity']}: no {r['route']} value ({r['note'][:120]})"
+              for r in rows if r["route"] != "reference" and not math.isfinite(r["value"])]
+    merging = partial and table is not None and Path(table).exists()
+    # merging: the stored driven-state references are the table's own reference rows
+    ref_map = _reference_map(cases, dsmc, Path(table) if merging else refs.STUDY_TABLE,
+                             own_table=merging)
+    copied = reference_rows(cases, ref_map, rows)
+    rows += copied
     df = add_errors(rows, ref_map)
     df.attrs["notes"] = notes
+    full = df
     if table is not None:
-        Path(table).parent.mkdir(parents=True, exist_ok=True)
-        df.to_csv(table, index=False, float_format="%.6g")
+        if merging:
+            import pandas as pd
+
+            from kinetics_sym.accuracy.merge import merge_into
+
+            merge_into(table, df, keep=[(r["case"], r["quantity"], r["route"]) for r in copied])
+            full = pd.read_csv(table)
+        else:
+            Path(table).parent.mkdir(parents=True, exist_ok=True)
+            df.to_csv(table, index=False, float_format="%.6g")
     if figure is not None:
         from kinetics_sym.accuracy.pareto import plot_accuracy_cost
 
         Path(figure).parent.mkdir(parents=True, exist_ok=True)
-        plot_accuracy_cost(df, figure, title="kinetics-sym accuracy --study"
+        plot_accuracy_cost(full, figure, title="kinetics-sym accuracy --study"
                            + (" --quick" if quick else ""))
-    (out / "notes.json").write_text(json.dumps(notes, indent=1) + "\n")
+    (out / _cache_name("notes", run_fams).replace("rows_", "")).write_text(
+        json.dumps(notes, indent=1) + "\n")
     machine.update(load_after=_machine()["load_before"], total_wall_s=round(
-        time.perf_counter() - t_start, 1), quick=quick, routes=list(routes))
-    (out / "machine.json").write_text(json.dumps(machine, indent=1) + "\n")
+        time.perf_counter() - t_start, 1), quick=quick, routes=list(routes),
+        families=list(run_fams))
+    (out / _cache_name("machine", run_fams).replace("rows_", "")).write_text(
+        json.dumps(machine, indent=1) + "\n")
     df.attrs["machine"] = machine
     return df
 

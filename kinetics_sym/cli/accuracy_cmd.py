@@ -5,7 +5,8 @@
   (:func:`kinetics_sym.accuracy.accuracy_table`);
 * ``kinetics-sym accuracy --study [--quick] [--out DIR] [--workers N | --scheduler ADDR]``: the
   whole study (:func:`kinetics_sym.accuracy.study.run_study`), writing
-  ``tables/accuracy_cost.csv`` and ``docs/figures/accuracy_cost.png`` (``--quick``: into DIR).
+  ``tables/accuracy_cost.csv`` and ``docs/figures/accuracy_cost.png`` (``--quick``: into DIR);
+  ``--family splitting,flux`` runs some families and merges their rows into the table.
 """
 from __future__ import annotations
 
@@ -40,6 +41,9 @@ def register(subparsers) -> None:
                                     "with --quick: OUT/accuracy_cost.png)")
     s.add_argument("--routes", help="comma-separated route groups (default: all): "
                                     "evaluator,ode,derivation,dsmc")
+    s.add_argument("--family", help="comma-separated families (default: all): "
+                                    "hcs,splitting,drag,flux; a part of them is merged into "
+                                    "the existing table (other rows kept byte for byte)")
     s.add_argument("--workers", help="local processes of the DSMC sweeps (default: one a core)")
     s.add_argument("--scheduler", help="'local' (a Dask LocalCluster) or a dask scheduler "
                                        "address (tcp://host:8786)")
@@ -120,7 +124,7 @@ def _single_args(args) -> None:
     """--study and the one-point options exclude each other; the one-point mode needs all four."""
     point = [n for n in ("dims", "alpha", "beta", "kappa") if getattr(args, n) is not None]
     study_only = [f"--{n.replace('_', '-')}" for n in ("out", "table", "figure", "routes",
-                                                       "workers", "scheduler",
+                                                       "family", "workers", "scheduler",
                                                        "derivation_timeout")
                   if getattr(args, n) is not None] + (["--quick"] if args.quick else [])
     if args.study:
@@ -147,6 +151,7 @@ def run_study_cli(args) -> int:
             raise ValueError(f"workers={args.workers!r} is not an integer; allowed: "
                              "integers >= 1") from None
     routes = None if args.routes is None else [r.strip() for r in args.routes.split(",")]
+    families = None if args.family is None else [f.strip() for f in args.family.split(",")]
     timeout = 1200.0
     if args.derivation_timeout is not None:
         timeout = parse_float("derivation_timeout", args.derivation_timeout)
@@ -159,7 +164,7 @@ def run_study_cli(args) -> int:
                              else str(ROOT / "docs" / "figures" / "accuracy_cost.png"))
     df = run_study(out, quick=args.quick, table=table, figure=figure, routes=routes,
                    workers=workers, scheduler=args.scheduler, quiet=args.quiet or None,
-                   derivation_timeout=timeout)
+                   derivation_timeout=timeout, families=families)
     if not args.quiet:
         from kinetics_sym.accuracy.pareto import route_summary
 
@@ -171,7 +176,8 @@ def run_study_cli(args) -> int:
                 print(f"{q}: Pareto front: {front}")
         for n in df.attrs.get("notes", []):
             print(f"note: {n}")
-    print(f"wrote {table} ({len(df)} rows, columns: {', '.join(COLUMNS[:4])}, ...) and {figure}")
+    what = (f"merged {len(df)} rows of {', '.join(families)} into" if families else "wrote")
+    print(f"{what} {table} ({len(df)} rows, columns: {', '.join(COLUMNS[:4])}, ...) and {figure}")
     return 0
 
 
