@@ -5,7 +5,8 @@
 
 The run is ``kinetics-sym accuracy --study`` (:func:`kinetics_sym.accuracy.study.run_study`,
 working directory ``runs/accuracy``, resumable); it writes ``tables/accuracy_cost.csv``,
-``docs/figures/accuracy_cost.png`` and ``runs/accuracy/machine.json`` (date, platform, load).
+``docs/figures/accuracy_cost.png`` and ``runs/accuracy/machine.json`` (date, platform, load;
+``machine_<families>.json`` for a run of some families, ``--family``).
 The summary printed here (per quantity: each route's median wall time and error over the
 points, and whether it is on the Pareto front) is the one quoted in ``docs/accuracy.md``.
 """
@@ -53,9 +54,8 @@ def main(argv=None) -> int:
         run_study(args.out, table=args.table,
                   figure=ROOT / "docs" / "figures" / "accuracy_cost.png", workers=args.workers,
                   quiet=False)
-    machine = Path(args.out) / "machine.json"
-    if machine.exists():
-        print(json.dumps(json.loads(machine.read_text()), indent=1))
+    for machine in sorted(Path(args.out).glob("machine*.json")):   # the full study, the parts
+        print(f"{machine.name}: {json.dumps(json.loads(machine.read_text()))}")
     print(summary_markdown(pd.read_csv(args.table)))
     return 0
 

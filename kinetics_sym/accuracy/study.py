@@ -63,13 +63,18 @@ def flux_cases(path=None, quick: bool = False) -> list[Case]:
     return out
 
 
-def _reference_map(cases, dsmc_rows, stored_path, own_table: bool = False) -> dict:
+def _reference_map(cases, dsmc_rows, stored_path, own_table: bool = False,
+                   from_stored: set | None = None) -> dict:
     """{(case key, quantity): (ref, ref_sem, source)} for every case.
 
-    ``stored_path``: the table whose reference rows give the driven-state references that this
-    run does not measure. ``own_table``: that is the table being merged into, so their source
+    ``stored_path``: the table whose reference rows give the driven-state references (the
+    quantities the study's own reference runs measure: T_st, theta_st, a2_st) that this run
+    does not measure again. ``own_table``: that is the table being merged into, so their source
     is kept as it stands there ("this study ..."), not renamed to the table's file.
+    ``from_stored``: a set that receives the keys taken from ``stored_path``.
     """
+    from kinetics_sym.accuracy.dsmc_routes import OBSERVABLE
+
     out = {}
     for c in cases:
         if c.family == "hcs":
@@ -88,13 +93,15 @@ def _reference_map(cases, dsmc_rows, stored_path, own_table: bool = False) -> di
     stored = refs.stored_references(stored_path)
     for c in cases:
         if c.family in ("splitting", "drag"):
-            for q in c.quantities:
+            for q in (q for q in c.quantities if q in OBSERVABLE[c.family]):
                 if (c.key, q) in fresh:
                     out[(c.key, q)] = fresh[(c.key, q)]
                 elif (c.key, q) in stored:
                     v, s, src = stored[(c.key, q)]
                     out[(c.key, q)] = (v, s, src if own_table else
                                        src.replace("this study", refs.STUDY_TABLE.name))
+                    if from_stored is not None:
+                        from_stored.add((c.key, q))
     return out
 
 
@@ -310,9 +317,11 @@ def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
     notes += [f"{r['case']} {r['quantity']}: no {r['route']} value ({r['note'][:120]})"
               for r in rows if r["route"] != "reference" and not math.isfinite(r["value"])]
     merging = partial and table is not None and Path(table).exists()
-    # merging: the stored driven-state references are the table's own reference rows
+    # merging: the stored driven-state references are the table's own reference rows, whose
+    # lines are kept as they are; references copied from the other tables are refreshed
+    own_refs = set()
     ref_map = _reference_map(cases, dsmc, Path(table) if merging else refs.STUDY_TABLE,
-                             own_table=merging)
+                             own_table=merging, from_stored=own_refs)
     copied = reference_rows(cases, ref_map, rows)
     rows += copied
     df = add_errors(rows, ref_map)
@@ -324,7 +333,8 @@ def run_study(out, *, quick: bool = False, table=None, figure=None, routes=None,
 
             from kinetics_sym.accuracy.merge import merge_into
 
-            merge_into(table, df, keep=[(r["case"], r["quantity"], r["route"]) for r in copied])
+            merge_into(table, df, keep=[(r["case"], r["quantity"], "reference")
+                                        for r in copied if (r["case"], r["quantity"]) in own_refs])
             full = pd.read_csv(table)
         else:
             Path(table).parent.mkdir(parents=True, exist_ok=True)
