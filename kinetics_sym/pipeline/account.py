@@ -88,10 +88,15 @@ class Account:
                            (f" {detail.strip()}" if detail else "") + "\n")
 
     def result(self, name: str, expr, names: dict | None = None, note: str = "") -> None:
-        """A result, printed in the structured LaTeX form (named sub-expressions beside it)."""
-        from kinetics_sym.latex import structure
+        """A result, printed in the structured LaTeX form (named sub-expressions beside it).
 
-        form = structure(expr, names=names)
+        ``expr`` is a derived expression, structured here by :func:`kinetics_sym.latex.structure`
+        (with ``names``), or an already structured form (:class:`kinetics_sym.latex.Structured`,
+        e.g. a Table EPR_2body row of :func:`kinetics_sym.tables.structured_epr_row`).
+        """
+        from kinetics_sym.latex import Structured, structure
+
+        form = expr if isinstance(expr, Structured) else structure(expr, names=names)
         self.blocks.append(f"**{name}**" + (f" ({note.strip()})" if note else "") +
                            f"\n\n$$ {form.latex()} $$\n")
 
