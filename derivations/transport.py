@@ -30,7 +30,8 @@ def _bdks(d):
     """Inelastic smooth first-Sonine oracle of tests/test_transport_ce.py (Brey-Dufty-Kim-Santos
     1998, Garzo-Dufty; a2 = 0), in d dimensions: nu_eta*, nu_kappa*, zeta*."""
     nu_eta = sp.Rational(3, 4 * d) * (1 - alpha + sp.Rational(2 * d, 3)) * (1 + alpha)
-    nu_kappa = (1 + alpha) / d * (sp.Rational(d - 1, 2) + sp.Rational(3 * (d + 8), 16) * (1 - alpha))
+    nu_kappa = (1 + alpha) / d * (sp.Rational(d - 1, 2)
+                                  + sp.Rational(3 * (d + 8), 16) * (1 - alpha))
     zeta = sp.Rational(d + 2, 4 * d) * (1 - alpha ** 2)
     return nu_eta, nu_kappa, zeta
 
@@ -44,7 +45,8 @@ def _quasi_smooth_forms(dims):
                 "lambda": (0, sp.Rational(3, 4) / (1 + a)),
                 "mu": (-1, (1 - a) * (1 + kappa) / (kappa * (1 + a))),
                 "xi": (1, 1 / ((1 - a ** 2) * (1 + kappa)))}
-    return {"eta": (0, 24 / ((1 + a) * (19 - 7 * a))), "eta_b": (0, sp.Rational(8, 5) / (1 - a ** 2)),
+    return {"eta": (0, 24 / ((1 + a) * (19 - 7 * a))),
+            "eta_b": (0, sp.Rational(8, 5) / (1 - a ** 2)),
             "lambda": (0, sp.Rational(48, 25) / (1 + a)),
             "mu": (-1, sp.Rational(48, 25) * (1 - a) * (1 + kappa) / (kappa * (1 + a))),
             "xi": (1, sp.Rational(2, 3) / ((1 - a ** 2) * (1 + kappa)))}

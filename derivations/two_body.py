@@ -59,11 +59,13 @@ def build() -> Account:
                   "I[psi] = <<int_+ dsigma (c12.sigma) (B - 1) psi>> of a test function psi is "
                   "integrated over the collision direction sigma in closed form, leaving "
                   "two-body averages <<...>> over (c1, c2, w1, w2) (thesis Table EPR_2body). "
-                  "The entries are kept general in (d_t, d_r) through m = d_r - d_t + 1 (m = 0 "
-                  "for disks, whose spin is normal to the plane; m = 1 for spheres), and divided "
-                  "by I_0 = beta_3. The printed table differs from the derived one in four rows "
-                  "(docs/discrepancies.md); the Monte Carlo check of tests/test_two_body.py and "
-                  "the Maxwellian route below decide for the derivation.")
+                  "The entries are kept general in (d_t, d_r); the spin geometry enters "
+                  "through m = d_r - d_t + 1 (m = 0 for disks, whose spin is normal to the "
+                  "plane; m = 1 for spheres). They are divided by I_0 = beta_3. The printed "
+                  "table differs from the derived one in four rows and in the I_0 of its "
+                  "caption (docs/discrepancies.md, items 1-4); the Monte Carlo check of "
+                  "tests/test_two_body.py and the Maxwellian route below decide for the "
+                  "derivation.")
     acc.section("What is integrated")
     acc.integrate("(sigma.c12) Delta psi over the hemisphere sigma.c12 > 0, for psi = c1, w1, "
                   "c1^2, w1^2 and the pair sums (c1^2+c2^2)/2, (w1^2+w2^2)/2, with "
