@@ -14,7 +14,9 @@ section of docs/benchmarks.md. Everything is measured in one run:
     with the generator and its stable rewrite replaced by recorders; the derivations come from
     the disk cache), and the accuracy of both against the same expression evaluated by
     mpmath at 50 digits on ``--accuracy-points`` of the points (median and max relative error,
-    with an absolute floor of 1e-300 in the denominator).
+    with an absolute floor of 1e-300 in the denominator), and that error in units of
+    eps * cond, cond = sum |t_i| / |sum t_i| over the terms of the expression's largest sum:
+    the floor of any float evaluation of that sum. ``--accuracy-only`` skips the timings.
 """
 from __future__ import annotations
 
@@ -126,6 +128,27 @@ def _mp_values(args, expr, points):
     return out
 
 
+def _conditioning(args, expr, points):
+    """Condition number sum_i |t_i| / |sum_i t_i| per point, t_i the terms of the largest sum in
+    ``expr`` (mpmath, 30 digits): rounding errors of order eps * cond are the floor of any
+    float evaluation of that sum, whatever its form."""
+    adds = [e for e in sp.preorder_traversal(expr) if e.is_Add]
+    if not adds:
+        return np.ones(len(points[0]))
+    terms = max(adds, key=lambda e: len(e.args)).args
+    funcs = [sp.lambdify(args, t, "mpmath") for t in terms]
+    out = []
+    with mpmath.workdps(30):
+        for p in zip(*points):
+            x = [mpmath.mpf(float(v)) for v in p]
+            try:
+                vals = [f(*x) for f in funcs]
+                out.append(float(sum(abs(v) for v in vals) / abs(sum(vals))))
+            except (ZeroDivisionError, ValueError):
+                out.append(math.inf)
+    return np.array(out)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=1_000_000)
@@ -133,7 +156,11 @@ def main(argv=None):
     ap.add_argument("--largest", type=int, default=8)
     ap.add_argument("--accuracy-points", type=int, default=200)
     ap.add_argument("--topic", action="append")
+    ap.add_argument("--accuracy-only", action="store_true",
+                    help="skip the timings: only the accuracy (and conditioning) of the largest")
     args = ap.parse_args(argv)
+    if args.accuracy_only:
+        args.points, args.repeats = max(args.accuracy_points, 1000), 1
     load0 = os.getloadavg()
     derived = capture_expressions(args.topic)
     rows = []
@@ -174,7 +201,8 @@ def main(argv=None):
             lam_v = np.broadcast_to(np.asarray(lam(*sub_l), dtype=float), sub[0].shape)
         exact = _mp_values(sargs, expr, sub_l)
         e_gen, e_lam = _rel_errors(gen_v, exact), _rel_errors(lam_v, exact)
-        compare.append((r, t_lam, e_gen, e_lam))
+        cond = _conditioning(sargs, expr, sub_l)
+        compare.append((r, t_lam, e_gen, e_lam, cond))
     load1 = os.getloadavg()
     _print(args, rows, compare, load0, load1)
 
@@ -191,13 +219,19 @@ def _print(args, rows, compare, load0, load1):
           f"{n:.0e} points, median of {args.repeats} calls.\n")
     print("### Generated code against sympy.lambdify of the derived expression\n")
     print("| function | ops (derived) | generated (Meval/s) | lambdify (Meval/s) | speed-up "
-          "| rel. error generated (median / max) | rel. error lambdify (median / max) |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
-    for r, t_lam, e_gen, e_lam in compare:
+          "| rel. error generated (median / max) | rel. error lambdify (median / max) "
+          "| max error / (eps cond), generated / lambdify | max cond |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    eps = np.finfo(float).eps
+    for r, t_lam, e_gen, e_lam, cond in compare:
         print(f"| `{r['module']}.{r['name']}` | {r['ops']} | {_fmt_rate(n, r['t'])} | "
               f"{_fmt_rate(n, t_lam)} | {t_lam / r['t']:.1f}x | "
               f"{np.median(e_gen):.1e} / {np.max(e_gen):.1e} | "
-              f"{np.median(e_lam):.1e} / {np.max(e_lam):.1e} |")
+              f"{np.median(e_lam):.1e} / {np.max(e_lam):.1e} | "
+              f"{np.max(e_gen / (eps * cond)):.1f} / {np.max(e_lam / (eps * cond)):.1f} | "
+              f"{np.max(cond):.1e} |")
+    if args.accuracy_only:
+        return
     print("\n### Evaluations per second of every generated function\n")
     print("| module | function | arguments | Meval/s |")
     print("|---|---|---|---:|")
