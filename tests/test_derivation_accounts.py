@@ -22,7 +22,10 @@ def _script(topic):
 
 
 def test_accounts_exist_for_committed_pages():
-    assert "production_rates" in ACCOUNTS
+    from kinetics_sym.pipeline import TOPICS
+
+    # every derivation topic of the pipeline has its account
+    assert {t for t in TOPICS if t != "doc_example"} <= set(ACCOUNTS), sorted(TOPICS)
     for topic in ACCOUNTS:
         assert hasattr(_script(topic), "build"), f"derivations/{topic}.py has no build()"
 
