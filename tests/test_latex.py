@@ -236,3 +236,17 @@ def test_tex_tables_compile(tmp_path):
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert (tmp_path / "doc.pdf").stat().st_size > 0
+
+
+def test_shared_inner_names_are_printed_once():
+    """Two named sub-expressions that both use alpha-bar and beta-bar: each definition is
+    printed once beside the main line, and the form still evaluates to the expression."""
+    abar, bbar = (1 + alpha) / 2, kappa * (1 + beta) / (2 * (1 + kappa))
+    nu1 = 5 * abar ** 2 - 7 * bbar * abar + theta
+    nu2 = 3 * abar ** 2 - 5 * bbar * abar + kappa
+    n1, n2 = sp.symbols("nu_1 nu_2")
+    expr = 2 / (nu1 * nu2)
+    form = latex.structure(expr, names={n1: nu1, n2: nu2})
+    text = form.latex()
+    assert text.count(r"\bar{\alpha} = ") == 1 and text.count(r"\bar{\beta} = ") == 1, text
+    assert sp.simplify(form.value() - expr) == 0

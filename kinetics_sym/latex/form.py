@@ -53,8 +53,11 @@ class Structured:
         """The evaluated SymPy expression (names substituted)."""
         value = self.expr.doit() if not isinstance(self.expr, sp.MatrixBase) else \
             self.expr.applyfunc(lambda e: e.doit())
-        for sym, tree in reversed(self.names):
-            value = value.subs(sym, tree.doit())
+        trees = {sym: tree.doit() for sym, tree in self.names}
+        for _ in range(len(trees) + 1):   # a name's definition may use other names
+            if not value.has(*trees):
+                break
+            value = value.subs(trees)
         return value.subs(dict(self.atoms)) if self.atoms else value
 
     def count_ops(self) -> int:

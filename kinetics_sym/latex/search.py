@@ -383,7 +383,7 @@ def structure_expression(expr, names: dict | None = None, splits=SPLIT_ORDER) ->
         named.append((sym, structure_expression(sub, splits=splits)))
     expr = sp.sympify(expr)
     main = _best([_structure_expr(expr, splits), _tree(expr)])  # never longer than derived
-    inner = tuple(n for _, s in named for n in s.names)
+    inner = tuple(dict.fromkeys(n for _, s in named for n in s.names))  # each name once
     plain = Structured(main, tuple((sym, s.expr) for sym, s in named) + inner)
     reduced = _with_reduced(sp.sympify(expr), splits) if not names else None
     if reduced is not None and reduced.count_ops() < plain.count_ops():
