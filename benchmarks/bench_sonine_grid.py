@@ -4,8 +4,9 @@ Run ``python benchmarks/bench_sonine_grid.py [--repeats 3] [--n 201]``; prints a
 for docs/benchmarks.md: the median wall time of one ``linear_fixed_point`` call on the grid
 (beta in (-1, 1], the Pidduck point left out; kappa = 1/2 disks, 2/5 spheres) with the package's
 root scan (Laplace-expanded determinant polynomial, broadcast generated calls) and with the
-former scan (one batched linear solve per grid point, flat generated calls), copied below as
-``_former_*``; both run in the same process, interleaved, and must return the same roots. Then
+former scan (one batched linear solve per grid point, flat generated calls on 5 theta nodes),
+copied below as ``_former_*``; both run in the same process, interleaved, and must fail at the
+same points and agree on theta to rounding. Then
 the Sonine ``theta_hcs``, ``eta`` and ``k_par`` grid calls through the registry.
 """
 from __future__ import annotations
@@ -159,20 +160,23 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     print(f"{platform.platform()}, {os.cpu_count()} CPUs, numpy {np.__version__}, load "
           f"{os.getloadavg()}; grid {args.n} x {args.n}, median of {args.repeats}")
-    print("\n| dims | points | package [s] | former [s] | speed-up | same roots | NaN |")
-    print("|---|---:|---:|---:|---:|---|---:|")
+    print("\n| dims | points | package [s] | former [s] | speed-up | same failures | "
+          "max rel. difference of theta | NaN |")
+    print("|---|---:|---:|---:|---:|---|---:|---:|")
     for d in ("HD", "HS"):
         a, b, k, tm = _grid(args.n, d)
         new = linear_fixed_point(d, a, b, k, tm)
         old = _former_linear_fixed_point(d, a, b, k, tm)
-        same = all(np.array_equal(x, y, equal_nan=True) for x, y in zip(new, old))
+        same = np.array_equal(np.isnan(new[0]), np.isnan(old[0]))
+        ok = ~np.isnan(new[0])
+        diff = np.max(np.abs(new[0][ok] - old[0][ok]) / old[0][ok])
         t_new, t_old = [], []
         for _ in range(args.repeats):   # interleaved
             t_new.append(_time(lambda: linear_fixed_point(d, a, b, k, tm), 1))
             t_old.append(_time(lambda: _former_linear_fixed_point(d, a, b, k, tm), 1))
         tn, to = statistics.median(t_new), statistics.median(t_old)
         print(f"| {d} | {a.size} | {tn:.2f} | {to:.2f} | {to / tn:.1f}x | {same} | "
-              f"{int(np.isnan(new[0]).sum())} |")
+              f"{diff:.1e} | {int(np.isnan(new[0]).sum())} |")
     a = np.linspace(0, 1, args.n)[:, None]
     b = np.linspace(-1, 1, args.n)[None, :]
     print("\n| registry call, full grid | HD [s] | HS [s] |\n|---|---:|---:|")

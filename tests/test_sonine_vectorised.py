@@ -104,6 +104,26 @@ def test_laurent_structure_of_the_generated_rhs(dims):
 
 
 @pytest.mark.parametrize("dims", ["HD", "HS"])
+def test_three_node_windows_equal_the_five_node_fit(dims):
+    """Every right-hand side has a 3-power window (numerator quadratic in theta over a power
+    of theta), and its 3-node coefficients equal the full 5-node fit, whose other two
+    coefficients vanish, at points other than the probe's."""
+    windows = nsr.power_windows(dims)
+    assert None not in windows and len(windows) == len(nsr.rhs_functions(dims))
+    rng = np.random.default_rng(8)
+    a, b, k = rng.uniform(0.2, 1, 5), rng.uniform(-0.9, 1, 5), rng.uniform(0.05, 1, 5)
+    tm = rng.uniform(0.2, 5, 5)
+    fast = nsr.laurent_coefficients(dims, a, b, k, tm)
+    m = len(windows)
+    for i, f in enumerate(nsr.rhs_functions(dims)):
+        full = nsr._node_fit(f, m, a, b, k, tm, nsr.NODES, nsr._FROM_NODES)
+        scale = np.abs(full).max()
+        np.testing.assert_allclose(fast[:, i], full, rtol=0, atol=1e-10 * scale)
+        outside = np.delete(full, np.s_[windows[i]:windows[i] + 3], axis=-1)
+        assert np.abs(outside).max() <= 1e-10 * scale
+
+
+@pytest.mark.parametrize("dims", ["HD", "HS"])
 def test_determinant_polynomial_is_the_determinant_and_theta_det_m_b(dims):
     """The Laplace-expanded polynomial of the root scan equals the LAPACK determinant of the
     system at random u, and, by the Schur complement, det M * theta * B of the solve route."""

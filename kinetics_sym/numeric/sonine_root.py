@@ -9,7 +9,8 @@ a11 Psi_11 (+ a00_1 Psi_00^(1), spheres)]) gives, in the consistent ``"linear"``
 * Laurent polynomials in theta with powers -2..2 (numerators quadratic in theta over theta^0,
   theta^1 or theta^2; ``tests/test_sonine_vectorised.py`` checks the generated code against it).
 
-So one call of each generated function ``rhs_linear_{HD,HS}_*`` on 5 theta nodes x (1 + n)
+So one call of each generated function ``rhs_linear_{HD,HS}_*`` on 3 theta nodes (the 3 powers
+of its numerator over its power of theta, :func:`power_windows`; 5 nodes otherwise) x (1 + n)
 cumulant columns (a = 0 and the unit vectors e_c) gives, per parameter point, the coefficient
 tensor C[f, c, j] (exact up to rounding) with, for u = theta / theta_MA,
 
@@ -54,6 +55,7 @@ __all__ = [
     "balance",
     "determinant_polynomial",
     "laurent_coefficients",
+    "power_windows",
     "linear_fixed_point",
     "rhs_functions",
 ]
@@ -65,6 +67,9 @@ POWERS = np.arange(-2, 3)
 #: theta / theta_MA nodes of the coefficient fit: the grid ends and quartiles (no extrapolation)
 NODES = np.logspace(-1.5, 1.5, POWERS.size)
 _FROM_NODES = np.linalg.inv(NODES[:, None] ** POWERS[None, :])
+#: theta / theta_MA nodes of a 3-power window (the grid ends and its middle)
+NODES_3 = np.logspace(-1.5, 1.5, 3)
+_FROM_NODES_3 = [np.linalg.inv(NODES_3[:, None] ** POWERS[None, j:j + 3]) for j in range(3)]
 #: relative bracket width at which the root refinement stops
 XTOL = 1e-14
 MAX_ITER = 200
@@ -85,23 +90,60 @@ def laurent_coefficients(d, alpha, beta, kappa, theta_ma):
 
     Axis 1: function (theta, then the n cumulant equations); axis 2: column (0: a = 0, c: the
     coefficient of the c-th cumulant); axis 3: power u^j, j = -2..2, u = theta / theta_MA.
-    One call per generated function, on arrays of shape (P, 5, 1 + n).
+    One call per generated function, on arrays of shape (P, K, 1 + n): K = 3 theta nodes for
+    a function whose powers lie in a window of 3 (:func:`power_windows`), else the 5 of
+    :data:`NODES`.
     """
     funcs = rhs_functions(d)
-    n = len(funcs) - 1
+    windows = power_windows(d)
+    out = np.zeros((np.asarray(theta_ma).size, len(funcs), len(funcs), POWERS.size))
+    for i, (f, j0) in enumerate(zip(funcs, windows)):
+        if j0 is None:
+            out[:, i] = _node_fit(f, len(funcs), alpha, beta, kappa, theta_ma, NODES, _FROM_NODES)
+        else:
+            out[:, i, :, j0:j0 + 3] = _node_fit(f, len(funcs), alpha, beta, kappa, theta_ma,
+                                                NODES_3, _FROM_NODES_3[j0])
+    return out
+
+
+def _node_fit(f, m, alpha, beta, kappa, theta_ma, nodes, from_nodes):
+    """Coefficients (P, m, len(nodes)) of ``f`` per column (a = 0, e_1, ...) from its values at
+    theta_MA * nodes."""
     t = np.asarray(theta_ma, dtype=float).reshape(-1, 1, 1)
-    shape = (t.shape[0], NODES.size, n + 1)
-    # parameters (P, 1, 1), theta (P, 5, 1), cumulants (1, 1, 1 + n): the sub-expressions of
-    # the parameters alone are computed once per point, not once per node and column
+    # parameters (P, 1, 1), theta (P, K, 1), cumulants (1, 1, m): the sub-expressions of the
+    # parameters alone are computed once per point, not once per node and column
     if t.size == 1:   # one point: scalar parameters, the cheapest generated-code path
         args = [float(np.asarray(x, dtype=float).ravel()[0]) for x in (alpha, beta, kappa)]
     else:
         args = [np.asarray(x, dtype=float).reshape(-1, 1, 1) for x in (alpha, beta, kappa)]
-    args.append(t * NODES[:, None])
-    args += [c.reshape(1, 1, -1) for c in np.eye(n + 1)[1:]]   # columns a = 0, e_1, ...
-    vals = np.stack([np.broadcast_to(f(*args), shape) for f in funcs], axis=1)  # (P,1+n,5,1+n)
+    args.append(t * nodes[:, None])
+    args += [c.reshape(1, 1, -1) for c in np.eye(m)[1:]]
+    vals = np.array(np.broadcast_to(f(*args), (t.shape[0], nodes.size, m)))
     vals[..., 1:] -= vals[..., :1]
-    return np.einsum("jm,pfmc->pfcj", _FROM_NODES, vals)
+    return np.einsum("jk,pkc->pcj", from_nodes, vals)
+
+
+@functools.cache
+def power_windows(d: str) -> tuple:
+    """Per generated function: the index j0 of its 3-power window POWERS[j0:j0 + 3], or None.
+
+    Each right-hand side is a numerator quadratic in theta over theta^0, theta^1 or theta^2
+    (module docstring), so 3 of the 5 Laurent coefficients carry it. Which 3 is read off, once
+    per geometry, from the 5-node fit at 4 fixed random points: the powers whose coefficients
+    exceed 1e-9 of the function's largest are kept. A function whose kept powers do not fit in
+    3 consecutive ones keeps all 5 nodes (None).
+    """
+    funcs = rhs_functions(d)
+    rng = np.random.default_rng(2024)
+    a, b, k = rng.uniform(0.3, 1, 4), rng.uniform(-0.5, 1, 4), rng.uniform(0.1, 0.6, 4)
+    tm = rng.uniform(0.3, 3, 4)
+    out = []
+    for f in funcs:
+        c = np.abs(_node_fit(f, len(funcs), a, b, k, tm, NODES, _FROM_NODES))
+        used = np.flatnonzero(c.max(axis=(0, 1)) > 1e-9 * c.max())
+        j0 = min(int(used.min()), POWERS.size - 3) if used.size else 0
+        out.append(j0 if used.size and used.max() < j0 + 3 else None)
+    return tuple(out)
 
 
 def _solve(m, rhs):
