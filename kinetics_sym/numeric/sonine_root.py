@@ -257,10 +257,13 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
                                     for x in (alpha, beta, kappa, theta_ma))
     coef = laurent_coefficients(d, alpha, beta, kappa, theta_ma)
     tm = theta_ma[:, None]
+    on_grid = None                            # B on the grid, where it is computed anyway
     if coef.shape[0] < POLYNOMIAL_SCAN_MIN:   # a few points: LAPACK det on the grid is cheaper
-        g = _system(coef, np.broadcast_to(GRID, (coef.shape[0], GRID.size)))
+        grid = np.broadcast_to(GRID, (coef.shape[0], GRID.size))
+        g = _system(coef, grid)
         finite = np.isfinite(g).all(axis=(1, 2, 3))
         vals = np.linalg.det(np.where(finite[:, None, None, None], g, 0.0))
+        on_grid = _balance(g, grid, tm)[0]
     else:
         poly = determinant_polynomial(coef)
         finite = np.isfinite(poly).all(axis=0)
@@ -274,9 +277,12 @@ def linear_fixed_point(d, alpha, beta, kappa, theta_ma):
     if p.size == 0:
         nan = np.full(theta_ma.shape, np.nan)
         return nan, np.full((nan.size, coef.shape[1] - 1), np.nan)
-    ends = np.stack([GRID[i], GRID[i + 1]], axis=1)
-    ends = _balance(_system(coef[p], ends), ends, tm[p], True)[0]
-    v0, v1 = ends[:, 0], ends[:, 1]
+    if on_grid is None:
+        ends = np.stack([GRID[i], GRID[i + 1]], axis=1)
+        on_grid = np.full(vals.shape, np.nan)
+        on_grid[p[:, None], np.stack([i, i + 1], axis=1)] = _balance(
+            _system(coef[p], ends), ends, tm[p], True)[0]
+    v0, v1 = on_grid[p, i], on_grid[p, i + 1]
 
     def f(x, idx):
         q = p[idx]
